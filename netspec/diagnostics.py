@@ -1,0 +1,117 @@
+"""Diagnostics: errors and warnings as data, printed the compiler way.
+
+Every stage reports user mistakes as `Diagnostic` records (a stable kebab-case `code`, a
+message, a `SourceSpan` into the user's text, an optional key path and hint) and raises
+`NetspecError` carrying all of them at once. Only the CLI turns them into text:
+
+    networks/x.yaml:14:13: error[unknown-neuron]: synapses[3].to: no neuron named 'hip_l'
+        to: hip_l
+            ^~~~~
+      hint: did you mean 'hip_L'?
+
+This module imports nothing from the rest of netspec, so every stage may use it.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+from typing import Iterable, Literal
+
+Severity = Literal["error", "warning"]
+
+
+@dataclass(frozen=True)
+class SourceSpan:
+    """A 1-based line:column range in one file; `end_col` is exclusive, on the same line."""
+
+    file: str
+    line: int
+    col: int
+    end_col: int | None = None
+
+
+@dataclass(frozen=True)
+class Diagnostic:
+    """One problem found in the user's input."""
+
+    code: str
+    message: str
+    span: SourceSpan | None = None
+    path: str = ""
+    hint: str | None = None
+    severity: Severity = "error"
+
+
+class NetspecError(Exception):
+    """Raised by any stage when the user's input is wrong; carries every diagnostic found."""
+
+    def __init__(self, diagnostics: Iterable[Diagnostic]):
+        self.diagnostics: tuple[Diagnostic, ...] = tuple(diagnostics)
+        super().__init__("; ".join(d.message for d in self.diagnostics))
+
+
+@dataclass
+class Collector:
+    """Gathers diagnostics during a stage; `raise_if_errors` stops before the next stage."""
+
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+
+    def error(self, code: str, message: str, span: SourceSpan | None = None, *,
+              path: str = "", hint: str | None = None) -> None:
+        self.diagnostics.append(Diagnostic(code, message, span, path, hint, "error"))
+
+    def warning(self, code: str, message: str, span: SourceSpan | None = None, *,
+                path: str = "", hint: str | None = None) -> None:
+        self.diagnostics.append(Diagnostic(code, message, span, path, hint, "warning"))
+
+    def extend(self, diagnostics: Iterable[Diagnostic]) -> None:
+        self.diagnostics.extend(diagnostics)
+
+    @property
+    def has_errors(self) -> bool:
+        return any(d.severity == "error" for d in self.diagnostics)
+
+    def raise_if_errors(self) -> None:
+        if self.has_errors:
+            raise NetspecError(self.diagnostics)
+
+
+def did_you_mean(name: str, candidates: Iterable[str], *, listing: int = 8) -> str | None:
+    """A hint naming the closest candidates, or listing what exists when nothing is close."""
+    options = sorted(set(candidates))
+    if not options:
+        return None
+    close = difflib.get_close_matches(name, options, n=3, cutoff=0.6)
+    if not close:
+        lowered = {o.lower(): o for o in options}
+        if name.lower() in lowered:
+            close = [lowered[name.lower()]]
+    if close:
+        return "did you mean " + " or ".join(repr(c) for c in close) + "?"
+    shown = ", ".join(options[:listing]) + (", ..." if len(options) > listing else "")
+    return f"expected one of: {shown}"
+
+
+def format_diagnostic(diag: Diagnostic, source_lines: dict[str, list[str]] | None = None) -> str:
+    """Render one diagnostic: location, severity, code, message, source line, caret, hint."""
+    loc = "<input>"
+    if diag.span is not None:
+        loc = f"{diag.span.file}:{diag.span.line}:{diag.span.col}"
+    where = f"{diag.path}: " if diag.path else ""
+    out = [f"{loc}: {diag.severity}[{diag.code}]: {where}{diag.message}"]
+    if diag.span is not None and source_lines is not None:
+        lines = source_lines.get(diag.span.file)
+        if lines and 1 <= diag.span.line <= len(lines):
+            text = lines[diag.span.line - 1].rstrip("\n").expandtabs(1)
+            if len(text) > 200:
+                text = text[:200] + " ..."
+            width = 1
+            if diag.span.end_col is not None and diag.span.end_col > diag.span.col:
+                width = diag.span.end_col - diag.span.col
+            width = max(1, min(width, max(1, len(text) - diag.span.col + 1)))
+            out.append("    " + text)
+            out.append("    " + " " * (diag.span.col - 1) + "^" + "~" * (width - 1))
+    if diag.hint:
+        out.append(f"  hint: {diag.hint}")
+    return "\n".join(out)

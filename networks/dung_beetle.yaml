@@ -1,0 +1,279 @@
+# The complete modular neural controller of the dung beetle-like robot
+# (Leung, Billeschou & Manoonpong, ALIFE 2018, Fig. 2(a)): 1 CPG, 4 PCPG, 12 VRN, 4 input
+# neurons I1-I4 (one per behaviour, Table 1), 6 hidden neurons H1-H6 and 18 motor neurons
+# (legs 0-5 x BC, CF, FT).
+#
+# Tags on numbers: [PAPER] stated in the paper; [SRC] from the lab's public code (the modules);
+# [INFERRED] a reading of Fig. 2 that no source confirms; [STAND-IN] not public (the paper's
+# Fig. 2 numbers are not), a proposal from shared/reference/controller.md section 4, to be tuned
+# with the robot. Legs: 0 FL, 1 ML, 2 HL, 3 FR, 4 MR, 5 HR [PAPER].
+#
+# Wiring [INFERRED, controller.md 4.2]: tripod A = {FL, MR, HL} takes PCPG1 (+C1) for BC and
+# PCPG3 (+C2) for CF; tripod B = {FR, ML, HR} takes PCPG2 (-C1) and PCPG4 (-C2). One VRN per
+# leg and joint group (BC or CF); each hidden neuron is the gain of one leg pair and joint group:
+# H1-H3 = BC front/middle/hind, H4-H6 = CF (and FT) front/middle/hind.
+# Motor neuron = w * VRN output + joint bias of the active behaviour (through I1-I4), clipped to
+# [-1, 1]; the robot binding maps [-1, 1] onto each joint's [min, max].
+netspec: 1
+name: dung_beetle
+description: Modular neural controller for walking and ball rolling (ALIFE 2018, Fig. 2).
+rate_hz: 15          # [PAPER] all neurons update at 15 Hz
+
+modules:
+  so2_cpg: {file: modules/so2_cpg.yaml}
+  pcpg: {file: modules/pcpg.yaml}
+  vrn: {file: modules/vrn.yaml}
+
+parameters:
+  MI: 0.03            # [PAPER] CPG modulatory input
+  pcpg_threshold: 0.85  # [SRC] lab default
+  w_pcpg_vrn: 1.75    # [SRC] PCPG -> VRN input x
+  w_h_vrn: 1.0        # [LINEAGE] H -> VRN input y
+  # motor weights (VRN -> motor) [STAND-IN]; FT follows its bias only, as in the paper's
+  # walking ("all FT joints remain non-active")
+  w_BC: 1.0
+  w_CF: 1.0
+  w_FT_front: 0.0
+  w_FT_middle: 0.0
+  w_FT_hind: 0.0
+  # joint biases per behaviour, as normalised motor values in [-1, 1] [STAND-IN]:
+  # beta = 2 (angle - min) / (max - min) - 1 for the joint's binding range.
+  # walking (I1, I2): feasibility-walking set A, level posture (BC mid-range, CF 15/30/45,
+  # FT 105/120/135 deg on ranges BC mid, CF [-30, 60]/[0, 90]/[0, 90], FT [0, 180])
+  b_walk_BC_front: 0
+  b_walk_BC_middle: 0
+  b_walk_BC_hind: 0
+  b_walk_CF_front: 0
+  b_walk_CF_middle: -0.333
+  b_walk_CF_hind: 0
+  b_walk_FT_front: 0.167
+  b_walk_FT_middle: 0.333
+  b_walk_FT_hind: 0.5
+  # ball rolling (I3, I4): the slope study's posture (front/middle walk, hind legs held
+  # back as a fork), feasibility-slope.md; to be retuned with the robot model
+  b_roll_BC_front: 0
+  b_roll_BC_middle: 0.49
+  b_roll_BC_hind: -0.29
+  b_roll_CF_front: -0.46
+  b_roll_CF_middle: -0.29
+  b_roll_CF_hind: -0.29
+  b_roll_FT_front: 0.4
+  b_roll_FT_middle: 0.6
+  b_roll_FT_hind: 0.2
+
+neurons:
+  # input neurons: linear buffers [PAPER], set by the behaviours below
+  - {id: I1, type: linear, role: input, doc: "forward walking"}
+  - {id: I2, type: linear, role: input, doc: "backward walking"}
+  - {id: I3, type: linear, role: input, doc: "ball rolling, level ground"}
+  - {id: I4, type: linear, role: input, doc: "ball rolling, slope"}
+  # hidden neurons: linear [PAPER]; one gain per leg pair and joint group [INFERRED]
+  - {id: H1, type: linear, role: hidden, doc: "BC gain, front legs"}
+  - {id: H2, type: linear, role: hidden, doc: "BC gain, middle legs"}
+  - {id: H3, type: linear, role: hidden, doc: "BC gain, hind legs"}
+  - {id: H4, type: linear, role: hidden, doc: "CF/FT gain, front legs"}
+  - {id: H5, type: linear, role: hidden, doc: "CF/FT gain, middle legs"}
+  - {id: H6, type: linear, role: hidden, doc: "CF/FT gain, hind legs"}
+  # motor neurons: linear, clipped to [-1, 1] [STAND-IN: the paper does not say]
+  - {id: FL_BC, type: linear, clip: [-1, 1], role: motor, doc: "leg 0 front left, body-coxa"}
+  - {id: FL_CF, type: linear, clip: [-1, 1], role: motor, doc: "leg 0 front left, coxa-femur"}
+  - {id: FL_FT, type: linear, clip: [-1, 1], role: motor, doc: "leg 0 front left, femur-tibia"}
+  - {id: ML_BC, type: linear, clip: [-1, 1], role: motor, doc: "leg 1 middle left, body-coxa"}
+  - {id: ML_CF, type: linear, clip: [-1, 1], role: motor, doc: "leg 1 middle left, coxa-femur"}
+  - {id: ML_FT, type: linear, clip: [-1, 1], role: motor, doc: "leg 1 middle left, femur-tibia"}
+  - {id: HL_BC, type: linear, clip: [-1, 1], role: motor, doc: "leg 2 hind left, body-coxa"}
+  - {id: HL_CF, type: linear, clip: [-1, 1], role: motor, doc: "leg 2 hind left, coxa-femur"}
+  - {id: HL_FT, type: linear, clip: [-1, 1], role: motor, doc: "leg 2 hind left, femur-tibia"}
+  - {id: FR_BC, type: linear, clip: [-1, 1], role: motor, doc: "leg 3 front right, body-coxa"}
+  - {id: FR_CF, type: linear, clip: [-1, 1], role: motor, doc: "leg 3 front right, coxa-femur"}
+  - {id: FR_FT, type: linear, clip: [-1, 1], role: motor, doc: "leg 3 front right, femur-tibia"}
+  - {id: MR_BC, type: linear, clip: [-1, 1], role: motor, doc: "leg 4 middle right, body-coxa"}
+  - {id: MR_CF, type: linear, clip: [-1, 1], role: motor, doc: "leg 4 middle right, coxa-femur"}
+  - {id: MR_FT, type: linear, clip: [-1, 1], role: motor, doc: "leg 4 middle right, femur-tibia"}
+  - {id: HR_BC, type: linear, clip: [-1, 1], role: motor, doc: "leg 5 hind right, body-coxa"}
+  - {id: HR_CF, type: linear, clip: [-1, 1], role: motor, doc: "leg 5 hind right, coxa-femur"}
+  - {id: HR_FT, type: linear, clip: [-1, 1], role: motor, doc: "leg 5 hind right, femur-tibia"}
+
+instances:
+  - {id: CPG, module: so2_cpg, parameters: {MI: MI}}
+  - {id: PCPG1, module: pcpg, parameters: {threshold: pcpg_threshold}}
+  - {id: PCPG2, module: pcpg, parameters: {threshold: pcpg_threshold}}
+  - {id: PCPG3, module: pcpg, parameters: {threshold: pcpg_threshold}}
+  - {id: PCPG4, module: pcpg, parameters: {threshold: pcpg_threshold}}
+  - {id: VRN1, module: vrn}
+  - {id: VRN2, module: vrn}
+  - {id: VRN3, module: vrn}
+  - {id: VRN4, module: vrn}
+  - {id: VRN5, module: vrn}
+  - {id: VRN6, module: vrn}
+  - {id: VRN7, module: vrn}
+  - {id: VRN8, module: vrn}
+  - {id: VRN9, module: vrn}
+  - {id: VRN10, module: vrn}
+  - {id: VRN11, module: vrn}
+  - {id: VRN12, module: vrn}
+
+synapses:
+  # CPG -> PCPG: +1 / -1 give the two tripods, 180 deg apart [PAPER]
+  - {from: CPG.C1, to: PCPG1.in, weight: 1}
+  - {from: CPG.C1, to: PCPG2.in, weight: -1}
+  - {from: CPG.C2, to: PCPG3.in, weight: 1}
+  - {from: CPG.C2, to: PCPG4.in, weight: -1}
+  # inputs -> hidden: H_i = sum_j w_ij I_j [STAND-IN, controller.md 4.3]; with one-hot inputs
+  # each column is the gain set of one behaviour (I1 fwd, I2 bwd, I3 roll flat, I4 roll slope)
+  - {from: I1, to: H1, weight: 1}
+  - {from: I2, to: H1, weight: -1}
+  - {from: I3, to: H1, weight: -0.5}
+  - {from: I4, to: H1, weight: -0.5}
+  - {from: I1, to: H2, weight: 1}
+  - {from: I2, to: H2, weight: -1}
+  - {from: I3, to: H2, weight: 0.5}
+  - {from: I4, to: H2, weight: 0.5}
+  - {from: I1, to: H3, weight: 0.2}
+  - {from: I2, to: H3, weight: -0.2}
+  - {from: I3, to: H3, weight: 0.5}
+  - {from: I4, to: H3, weight: 1.0}
+  - {from: I1, to: H4, weight: 1}
+  - {from: I2, to: H4, weight: 1}
+  - {from: I3, to: H4, weight: 1}
+  - {from: I4, to: H4, weight: 1}
+  - {from: I1, to: H5, weight: 1}
+  - {from: I2, to: H5, weight: 1}
+  - {from: I3, to: H5, weight: 0.5}
+  - {from: I4, to: H5, weight: 0.5}
+  - {from: I1, to: H6, weight: 1}
+  - {from: I2, to: H6, weight: 1}
+  - {from: I3, to: H6, weight: 0.5}
+  - {from: I4, to: H6, weight: 1.0}
+  # PCPG x H -> VRN [INFERRED wiring, controller.md 4.2 table]
+  - {from: PCPG1.out, to: VRN1.x, weight: w_pcpg_vrn}
+  - {from: H1, to: VRN1.y, weight: w_h_vrn}
+  - {from: PCPG2.out, to: VRN2.x, weight: w_pcpg_vrn}
+  - {from: H1, to: VRN2.y, weight: w_h_vrn}
+  - {from: PCPG2.out, to: VRN3.x, weight: w_pcpg_vrn}
+  - {from: H2, to: VRN3.y, weight: w_h_vrn}
+  - {from: PCPG1.out, to: VRN4.x, weight: w_pcpg_vrn}
+  - {from: H2, to: VRN4.y, weight: w_h_vrn}
+  - {from: PCPG1.out, to: VRN5.x, weight: w_pcpg_vrn}
+  - {from: H3, to: VRN5.y, weight: w_h_vrn}
+  - {from: PCPG2.out, to: VRN6.x, weight: w_pcpg_vrn}
+  - {from: H3, to: VRN6.y, weight: w_h_vrn}
+  - {from: PCPG3.out, to: VRN7.x, weight: w_pcpg_vrn}
+  - {from: H4, to: VRN7.y, weight: w_h_vrn}
+  - {from: PCPG4.out, to: VRN8.x, weight: w_pcpg_vrn}
+  - {from: H4, to: VRN8.y, weight: w_h_vrn}
+  - {from: PCPG4.out, to: VRN9.x, weight: w_pcpg_vrn}
+  - {from: H5, to: VRN9.y, weight: w_h_vrn}
+  - {from: PCPG3.out, to: VRN10.x, weight: w_pcpg_vrn}
+  - {from: H5, to: VRN10.y, weight: w_h_vrn}
+  - {from: PCPG3.out, to: VRN11.x, weight: w_pcpg_vrn}
+  - {from: H6, to: VRN11.y, weight: w_h_vrn}
+  - {from: PCPG4.out, to: VRN12.x, weight: w_pcpg_vrn}
+  - {from: H6, to: VRN12.y, weight: w_h_vrn}
+  # VRN -> motor neurons (the CF VRN also feeds FT, with its own weight)
+  - {from: VRN1.out, to: FL_BC, weight: w_BC}
+  - {from: VRN7.out, to: FL_CF, weight: w_CF}
+  - {from: VRN7.out, to: FL_FT, weight: w_FT_front}
+  - {from: VRN3.out, to: ML_BC, weight: w_BC}
+  - {from: VRN9.out, to: ML_CF, weight: w_CF}
+  - {from: VRN9.out, to: ML_FT, weight: w_FT_middle}
+  - {from: VRN5.out, to: HL_BC, weight: w_BC}
+  - {from: VRN11.out, to: HL_CF, weight: w_CF}
+  - {from: VRN11.out, to: HL_FT, weight: w_FT_hind}
+  - {from: VRN2.out, to: FR_BC, weight: w_BC}
+  - {from: VRN8.out, to: FR_CF, weight: w_CF}
+  - {from: VRN8.out, to: FR_FT, weight: w_FT_front}
+  - {from: VRN4.out, to: MR_BC, weight: w_BC}
+  - {from: VRN10.out, to: MR_CF, weight: w_CF}
+  - {from: VRN10.out, to: MR_FT, weight: w_FT_middle}
+  - {from: VRN6.out, to: HR_BC, weight: w_BC}
+  - {from: VRN12.out, to: HR_CF, weight: w_CF}
+  - {from: VRN12.out, to: HR_FT, weight: w_FT_hind}
+  # joint biases through the input neurons: I1, I2 carry the walking posture, I3, I4 rolling
+  - {from: I1, to: FL_BC, weight: b_walk_BC_front}
+  - {from: I2, to: FL_BC, weight: b_walk_BC_front}
+  - {from: I3, to: FL_BC, weight: b_roll_BC_front}
+  - {from: I4, to: FL_BC, weight: b_roll_BC_front}
+  - {from: I1, to: FL_CF, weight: b_walk_CF_front}
+  - {from: I2, to: FL_CF, weight: b_walk_CF_front}
+  - {from: I3, to: FL_CF, weight: b_roll_CF_front}
+  - {from: I4, to: FL_CF, weight: b_roll_CF_front}
+  - {from: I1, to: FL_FT, weight: b_walk_FT_front}
+  - {from: I2, to: FL_FT, weight: b_walk_FT_front}
+  - {from: I3, to: FL_FT, weight: b_roll_FT_front}
+  - {from: I4, to: FL_FT, weight: b_roll_FT_front}
+  - {from: I1, to: ML_BC, weight: b_walk_BC_middle}
+  - {from: I2, to: ML_BC, weight: b_walk_BC_middle}
+  - {from: I3, to: ML_BC, weight: b_roll_BC_middle}
+  - {from: I4, to: ML_BC, weight: b_roll_BC_middle}
+  - {from: I1, to: ML_CF, weight: b_walk_CF_middle}
+  - {from: I2, to: ML_CF, weight: b_walk_CF_middle}
+  - {from: I3, to: ML_CF, weight: b_roll_CF_middle}
+  - {from: I4, to: ML_CF, weight: b_roll_CF_middle}
+  - {from: I1, to: ML_FT, weight: b_walk_FT_middle}
+  - {from: I2, to: ML_FT, weight: b_walk_FT_middle}
+  - {from: I3, to: ML_FT, weight: b_roll_FT_middle}
+  - {from: I4, to: ML_FT, weight: b_roll_FT_middle}
+  - {from: I1, to: HL_BC, weight: b_walk_BC_hind}
+  - {from: I2, to: HL_BC, weight: b_walk_BC_hind}
+  - {from: I3, to: HL_BC, weight: b_roll_BC_hind}
+  - {from: I4, to: HL_BC, weight: b_roll_BC_hind}
+  - {from: I1, to: HL_CF, weight: b_walk_CF_hind}
+  - {from: I2, to: HL_CF, weight: b_walk_CF_hind}
+  - {from: I3, to: HL_CF, weight: b_roll_CF_hind}
+  - {from: I4, to: HL_CF, weight: b_roll_CF_hind}
+  - {from: I1, to: HL_FT, weight: b_walk_FT_hind}
+  - {from: I2, to: HL_FT, weight: b_walk_FT_hind}
+  - {from: I3, to: HL_FT, weight: b_roll_FT_hind}
+  - {from: I4, to: HL_FT, weight: b_roll_FT_hind}
+  - {from: I1, to: FR_BC, weight: b_walk_BC_front}
+  - {from: I2, to: FR_BC, weight: b_walk_BC_front}
+  - {from: I3, to: FR_BC, weight: b_roll_BC_front}
+  - {from: I4, to: FR_BC, weight: b_roll_BC_front}
+  - {from: I1, to: FR_CF, weight: b_walk_CF_front}
+  - {from: I2, to: FR_CF, weight: b_walk_CF_front}
+  - {from: I3, to: FR_CF, weight: b_roll_CF_front}
+  - {from: I4, to: FR_CF, weight: b_roll_CF_front}
+  - {from: I1, to: FR_FT, weight: b_walk_FT_front}
+  - {from: I2, to: FR_FT, weight: b_walk_FT_front}
+  - {from: I3, to: FR_FT, weight: b_roll_FT_front}
+  - {from: I4, to: FR_FT, weight: b_roll_FT_front}
+  - {from: I1, to: MR_BC, weight: b_walk_BC_middle}
+  - {from: I2, to: MR_BC, weight: b_walk_BC_middle}
+  - {from: I3, to: MR_BC, weight: b_roll_BC_middle}
+  - {from: I4, to: MR_BC, weight: b_roll_BC_middle}
+  - {from: I1, to: MR_CF, weight: b_walk_CF_middle}
+  - {from: I2, to: MR_CF, weight: b_walk_CF_middle}
+  - {from: I3, to: MR_CF, weight: b_roll_CF_middle}
+  - {from: I4, to: MR_CF, weight: b_roll_CF_middle}
+  - {from: I1, to: MR_FT, weight: b_walk_FT_middle}
+  - {from: I2, to: MR_FT, weight: b_walk_FT_middle}
+  - {from: I3, to: MR_FT, weight: b_roll_FT_middle}
+  - {from: I4, to: MR_FT, weight: b_roll_FT_middle}
+  - {from: I1, to: HR_BC, weight: b_walk_BC_hind}
+  - {from: I2, to: HR_BC, weight: b_walk_BC_hind}
+  - {from: I3, to: HR_BC, weight: b_roll_BC_hind}
+  - {from: I4, to: HR_BC, weight: b_roll_BC_hind}
+  - {from: I1, to: HR_CF, weight: b_walk_CF_hind}
+  - {from: I2, to: HR_CF, weight: b_walk_CF_hind}
+  - {from: I3, to: HR_CF, weight: b_roll_CF_hind}
+  - {from: I4, to: HR_CF, weight: b_roll_CF_hind}
+  - {from: I1, to: HR_FT, weight: b_walk_FT_hind}
+  - {from: I2, to: HR_FT, weight: b_walk_FT_hind}
+  - {from: I3, to: HR_FT, weight: b_roll_FT_hind}
+  - {from: I4, to: HR_FT, weight: b_roll_FT_hind}
+
+behaviours:   # Table 1 [PAPER]
+  forward_walking:
+    description: "Locomotion: forward walking"
+    inputs: {I1: 1, I2: 0, I3: 0, I4: 0}
+  backward_walking:
+    description: "Locomotion: backward walking"
+    inputs: {I1: 0, I2: 1, I3: 0, I4: 0}
+  ball_rolling_flat:
+    description: "Ball rolling: flat ground"
+    inputs: {I1: 0, I2: 0, I3: 1, I4: 0}
+  ball_rolling_slope:
+    description: "Ball rolling: sloped ground"
+    inputs: {I1: 0, I2: 0, I3: 0, I4: 1}
+default_behaviour: forward_walking
