@@ -244,7 +244,7 @@ def _diagnostics(exc: ValidationError, root: Node, model: type[_Model]) -> list[
         loc = tuple(err["loc"])
         kind = err["type"]
         code = _CODE_BY_PYDANTIC.get(kind, kind if "-" in kind else "wrong-type")
-        path_parts = _matched_path(root, loc)
+        path_parts = _matched_path(root, loc, keep_last=kind in ("extra_forbidden", "missing"))
         span, exact = root.at(loc)
         hint = None
         message = err["msg"]
@@ -283,7 +283,16 @@ def _diagnostics(exc: ValidationError, root: Node, model: type[_Model]) -> list[
             continue
         seen.add(dedupe)
         out.error(code, message, span, path=path, hint=hint)
-    return out.diagnostics
+    # an unknown key that is a misspelling of a missing one is one mistake, not two
+    suggested = {(d.path, d.hint.split("'")[1]) for d in out.diagnostics
+                 if d.code == "unknown-key" and d.hint and d.hint.startswith("did you mean")}
+    return [d for d in out.diagnostics
+            if not (d.code == "missing-key" and _split_last(d.path) in suggested)]
+
+
+def _split_last(path: str) -> tuple[str, str]:
+    head, _, last = path.rpartition(".")
+    return head, last
 
 
 def _describe(value: Any) -> str:
@@ -307,7 +316,7 @@ def _offset_span(root: Node, loc: tuple, span: SourceSpan, offset: int) -> Sourc
     return SourceSpan(span.file, span.line, col, col + 1)
 
 
-def _matched_path(root: Node, loc: tuple) -> list:
+def _matched_path(root: Node, loc: tuple, keep_last: bool) -> list:
     parts: list = []
     node: Node | None = root
     for i, part in enumerate(loc):
@@ -316,7 +325,7 @@ def _matched_path(root: Node, loc: tuple) -> list:
                 parts.append(part)
                 node = node.value[part]
                 continue
-            if i == len(loc) - 1:
+            if keep_last and i == len(loc) - 1:
                 parts.append(part)
             continue  # a union tag
         if node is not None and isinstance(node.value, list) and isinstance(part, int):

@@ -1,0 +1,219 @@
+"""The `netspec` command line: check, info, simulate.
+
+User mistakes print compiler-style diagnostics and exit 1, never a traceback; usage errors
+exit 2 (argparse). Heavy libraries load only in the commands that need them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Sequence
+
+from . import __version__
+from .diagnostics import Diagnostic, NetspecError, did_you_mean, format_diagnostic
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # exit 2 with the usage line, as argparse does
+        self.print_usage(sys.stderr)
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _assignment(text: str) -> tuple[str, float]:
+    name, sep, value = text.partition("=")
+    if not sep or not name:
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    try:
+        number = float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: {value!r} is not a number") from None
+    if not math.isfinite(number):
+        raise argparse.ArgumentTypeError(f"{text!r}: value must be finite")
+    return name.strip(), number
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 0 or value > 10_000_000:
+        raise argparse.ArgumentTypeError(f"steps must be between 0 and 10000000, got {value}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="netspec", description="Declarative neural controllers for robots.")
+    parser.add_argument("--version", action="version", version=f"netspec {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+
+    p = sub.add_parser("check", help="validate network or module files")
+    p.add_argument("files", nargs="+", metavar="FILE")
+
+    p = sub.add_parser("info", help="counts, inputs, motors and behaviours of a network")
+    p.add_argument("file", metavar="FILE")
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+    p = sub.add_parser("simulate", help="step the network alone (no physics), write traces.csv")
+    p.add_argument("file", metavar="FILE")
+    p.add_argument("--behaviour", metavar="B", help="a behaviour of the network (input preset)")
+    p.add_argument("--set", dest="sets", action="append", type=_assignment, default=[],
+                   metavar="NEURON=VALUE", help="constant external input to a neuron")
+    p.add_argument("--param", dest="params", action="append", type=_assignment, default=[],
+                   metavar="NAME=VALUE", help="override a network parameter")
+    p.add_argument("--steps", type=_positive_int, required=True, metavar="N")
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--plot", nargs="?", const="", default=None, metavar="NEURONS",
+                   help="also write traces.png; optionally a comma-separated list of neurons")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return {"check": cmd_check, "info": cmd_info, "simulate": cmd_simulate}[args.command](args)
+    except NetspecError as exc:
+        _print_diagnostics(exc.diagnostics)
+        return 1
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+def _print_diagnostics(diagnostics: Sequence[Diagnostic]) -> None:
+    cache: dict[str, list[str]] = {}
+    for d in diagnostics:
+        if d.span is not None and d.span.file not in cache:
+            try:
+                cache[d.span.file] = Path(d.span.file).read_text("utf-8",
+                                                                 errors="replace").splitlines()
+            except OSError:
+                cache[d.span.file] = []
+        print(format_diagnostic(d, cache), file=sys.stderr)
+
+
+def _load(path: str, params=None):
+    from .load import load
+    return load(path, params)
+
+
+def cmd_check(args) -> int:
+    failed = 0
+    for file in args.files:
+        try:
+            loaded = _load(file)
+        except NetspecError as exc:
+            _print_diagnostics(exc.diagnostics)
+            failed += 1
+            continue
+        net = loaded.resolved
+        kind = "module" if net.is_module else "network"
+        print(f"{file}: ok ({kind} {net.name}: {len(net.neurons)} neurons, "
+              f"{len(net.synapses)} synapses)")
+    return 1 if failed else 0
+
+
+def cmd_info(args) -> int:
+    from .graph import summary
+    loaded = _load(args.file)
+    info = summary(loaded.resolved, loaded.graph)
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return 0
+    print(f"{info['name']} ({info['file']}), {info['rate_hz']:g} Hz")
+    print(f"  neurons:    {info['neurons']}  "
+          + ", ".join(f"{k} {v}" for k, v in info["neuron_types"].items()))
+    print(f"  synapses:   {info['synapses']} ({info['zero_delay_synapses']} zero-delay)")
+    inst = ", ".join(f"{k} x{v}" for k, v in info["instances"].items()) or "none"
+    print(f"  instances:  {inst}")
+    print(f"  parameters: {len(info['parameters'])}")
+    print(f"  inputs:     {', '.join(info['inputs']) or 'none'}")
+    print(f"  motors:     {', '.join(info['motors']) or 'none'}")
+    default = info["default_behaviour"]
+    behs = [b + (" (default)" if b == default else "") for b in info["behaviours"]]
+    print(f"  behaviours: {', '.join(behs) or 'none'}")
+    return 0
+
+
+def cmd_simulate(args) -> int:
+    from .engine import Engine
+    from .outputs import atomic_write, manifest, write_json
+    params = dict(args.params)
+    loaded = _load(args.file, params)
+    net = loaded.compiled
+    inputs: dict[str, float] = {}
+    behaviour = args.behaviour or net.default_behaviour
+    problems = []
+    if args.behaviour is not None and args.behaviour not in net.behaviours:
+        problems.append(Diagnostic("unknown-behaviour", f"--behaviour: network {net.name!r} has "
+                                   f"no behaviour {args.behaviour!r}", None,
+                                   hint=did_you_mean(args.behaviour, net.behaviours)
+                                   or "it declares no behaviours"))
+    elif behaviour is not None:
+        inputs.update(net.behaviours[behaviour])
+    for name, value in args.sets:
+        if name not in net.index:
+            problems.append(Diagnostic("unknown-neuron", f"--set: no neuron named {name!r}",
+                                       None, hint=did_you_mean(name, net.names)))
+        inputs[name] = value
+    plot_names: list[str] = []
+    if args.plot:
+        for name in [s.strip() for s in args.plot.split(",") if s.strip()]:
+            if name not in net.index:
+                problems.append(Diagnostic("unknown-neuron", f"--plot: no neuron named {name!r}",
+                                           None, hint=did_you_mean(name, net.names)))
+            plot_names.append(name)
+    if problems:
+        raise NetspecError(problems)
+    engine = Engine(net, inputs=inputs)
+    trace = engine.run(args.steps)
+    names = [net.names[i] for i in net.declared]
+    out = Path(args.out)
+
+    def write_csv(fh):
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(["step", *names])
+        for k, row in enumerate(trace.tolist()):
+            w.writerow([k, *(repr(v) for v in row)])
+
+    atomic_write(out / "traces.csv", write_csv)
+    written = ["traces.csv"]
+    if args.plot is not None:
+        from .plots import plot_traces
+        panels = _plot_panels(loaded, plot_names)
+        title = f"{net.name}" + (f", behaviour {behaviour}" if behaviour else "")
+        plot_traces(out / "traces.png", trace, names, panels, net.rate_hz, title)
+        written.append("traces.png")
+    write_json(out / "manifest.json", manifest(
+        args.file, command="simulate", behaviour=behaviour, inputs=inputs,
+        parameters={p.name: p.value for p in loaded.resolved.parameters}, steps=args.steps,
+        files=written + ["manifest.json"]))
+    print(f"wrote {', '.join(str(out / w) for w in written)} ({args.steps} steps, "
+          f"{len(names)} neurons)")
+    return 0
+
+
+def _plot_panels(loaded, chosen: list[str]) -> dict[str, list[str]]:
+    """Neurons to plot, one panel per module (the paper's Figs. 3-5 for the beetle)."""
+    if chosen:
+        return {"output": chosen}
+    panels: dict[str, list[str]] = {}
+    for inst in loaded.resolved.instances:
+        members = panels.setdefault(inst.module, [])
+        if len(members) < 4:
+            members.extend(v for v in inst.outputs.values() if v not in members)
+            del members[4:]
+    if not panels:
+        named = [n.name for n in loaded.resolved.neurons if n.group is None]
+        panels = {"output": named[:6]}
+    return panels
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,7 @@
+# expect: yaml-syntax 7:9
+netspec: 1
+name: bad
+rate_hz: 15
+neurons:
+  - {id: C1, type: tanh
+synapses: []

@@ -1,0 +1,8 @@
+# expect: duplicate-key 7:1
+netspec: 1
+name: bad
+rate_hz: 15
+neurons:
+  - {id: C1, type: tanh}
+neurons:
+  - {id: C2, type: tanh}

@@ -1,0 +1,6 @@
+# expect: not-finite 6:32
+netspec: 1
+name: bad
+rate_hz: 15
+neurons:
+  - {id: C1, type: tanh, bias: .nan}

@@ -1,0 +1,8 @@
+# expect: unknown-function 8:36
+netspec: 1
+name: bad
+rate_hz: 15
+neurons:
+  - {id: C1, type: tanh}
+synapses:
+  - {from: C1, to: C1, weight: 2 * sinh(1)}

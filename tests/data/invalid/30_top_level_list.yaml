@@ -1,0 +1,3 @@
+# expect: wrong-type 2:1
+- netspec: 1
+- name: bad
