@@ -83,6 +83,8 @@ def did_you_mean(name: str, candidates: Iterable[str], *, listing: int = 8) -> s
     if not options:
         return None
     close = difflib.get_close_matches(name, options, n=3, cutoff=0.6)
+    if not close:  # short names: one edit away is close enough ('MJ' -> 'MI')
+        close = [o for o in options if _one_edit(name.lower(), o.lower())][:3]
     if not close:
         lowered = {o.lower(): o for o in options}
         if name.lower() in lowered:
@@ -93,9 +95,19 @@ def did_you_mean(name: str, candidates: Iterable[str], *, listing: int = 8) -> s
     return f"expected one of: {shown}"
 
 
+def _one_edit(a: str, b: str) -> bool:
+    if a == b or abs(len(a) - len(b)) > 1:
+        return a == b
+    if len(a) == len(b):
+        return sum(x != y for x, y in zip(a, b)) == 1
+    if len(a) > len(b):
+        a, b = b, a
+    return any(b[:i] + b[i + 1:] == a for i in range(len(b)))
+
+
 def format_diagnostic(diag: Diagnostic, source_lines: dict[str, list[str]] | None = None) -> str:
     """Render one diagnostic: location, severity, code, message, source line, caret, hint."""
-    loc = "<input>"
+    loc = "<command line>"
     if diag.span is not None:
         loc = f"{diag.span.file}:{diag.span.line}:{diag.span.col}"
     where = f"{diag.path}: " if diag.path else ""
