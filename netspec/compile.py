@@ -3,8 +3,10 @@
 Contract:
   * `compile_network(resolved, graph)` returns a `CompiledNetwork`: read-only numpy arrays and
     name <-> index maps, no behaviour and no reference back to the spec;
-  * neurons are ordered by kernel group (tanh, linear, clipped linear, threshold_sawtooth) so
-    each group is one contiguous slice; `declared` keeps the file's order for traces;
+  * neurons are ordered by kernel group (tanh, linear, threshold_sawtooth, clipped linear) so
+    each group is one contiguous slice, and within a group neurons that feed nothing (motor
+    neurons, typically) come last, so an engine can skip their all-zero columns;
+    `declared` keeps the file's order for traces;
   * `W` is (N+1, N+1): delay-1 weights, the bias in column N and a 1 at (N, N), so one
     matrix-vector product gives every activation (the state vector carries a constant 1);
     `W0` holds the zero-delay weights, evaluated level by level (`levels`);
@@ -26,7 +28,7 @@ from . import expr
 from .graph import NetworkGraph
 from .resolve import Parameter, ResolvedNetwork
 
-GROUPS = ("tanh", "linear", "linear_clipped", "threshold_sawtooth")
+GROUPS = ("tanh", "linear", "threshold_sawtooth", "linear_clipped")
 
 
 @dataclass(frozen=True)
@@ -49,6 +51,7 @@ class CompiledNetwork:
     W: np.ndarray                          # (N+1, N+1) delay-1 weights, bias in column N
     W0: np.ndarray | None                  # (N, N) zero-delay weights, or None
     levels: tuple[np.ndarray, ...]         # engine indices per zero-delay level
+    feeds: np.ndarray                      # bool per neuron: has outgoing synapses
     init: np.ndarray                       # (N,)
     clip_lo: np.ndarray                    # per neuron of the clipped group
     clip_hi: np.ndarray
@@ -94,8 +97,11 @@ def _readonly(a: np.ndarray) -> np.ndarray:
 def compile_network(net: ResolvedNetwork, ng: NetworkGraph) -> CompiledNetwork:
     """Lay the network out as arrays (see the module docstring)."""
     by_group: dict[str, list[int]] = {g: [] for g in GROUPS}
+    feeds = {s.pre for s in net.synapses}
     for i, n in enumerate(net.neurons):
         by_group[_group(n)].append(i)
+    for g in GROUPS:  # stable: declaration order, but sinks last
+        by_group[g].sort(key=lambda i: net.neurons[i].name not in feeds)
     order = [i for g in GROUPS for i in by_group[g]]
     groups: dict[str, tuple[int, int]] = {}
     start = 0
@@ -161,6 +167,7 @@ def compile_network(net: ResolvedNetwork, ng: NetworkGraph) -> CompiledNetwork:
     return CompiledNetwork(
         name=net.name, rate_hz=net.rate_hz, names=names, index=MappingProxyType(index),
         declared=declared, groups=MappingProxyType(groups), W=W, W0=W0, levels=levels,
+        feeds=_readonly(np.array([name in feeds for name in names], dtype=bool)),
         init=init, clip_lo=clip_lo, clip_hi=clip_hi, threshold=threshold, initial_rise=rise,
         initial_fall=fall, parameters=net.parameters, dependent=tuple(dependent),
         inputs=tuple(n.name for n in net.neurons if n.role == "input"),

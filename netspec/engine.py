@@ -166,21 +166,35 @@ class Engine:
         self._c = c = s1 - s0
         batched = self.batch is not None
         if self._general:
-            size, one = n + 1, n
+            size, one, off = n + 1, n, 0
             rows = np.arange(n)
             We = W
+            used = size
         else:
-            size, one = n + c + 1, n + c
-            rows = np.arange(n)
-            rows[s0:s1] = n + np.arange(c)  # a sawtooth's inputs feed its activation row
+            # layout: [1 | neurons in compiled order | sawtooth activation rows]
+            size, one, off = n + c + 1, 0, 1
+            rows = 1 + np.arange(n)
+            rows[s0:s1] = 1 + n + np.arange(c)  # a sawtooth's inputs feed its activation row
             We = np.zeros((size, size))
-            We[rows, :n] = W[:n, :n]
+            We[np.ix_(rows, 1 + np.arange(n))] = W[:n, :n]
             We[rows, one] = W[:n, n]
-            We[np.arange(s0, s1), np.arange(s0, s1)] = 1.0  # the ramp keeps its value
+            ramp = 1 + np.arange(s0, s1)
+            We[ramp, ramp] = 1.0  # the ramp keeps its value; its slope rides in column 0
+            # columns of neurons that feed nothing are zero: leave them out of the product
+            trailing = 0
+            for i in range(n - 1, -1, -1):
+                if net.feeds[i] or s0 <= i < s1:
+                    break
+                trailing += 1
+            used = 1 + n - trailing
         We[one, one] = 1.0
-        self._W, self._one, self._rows = We, one, rows
+        We = np.ascontiguousarray(We[:, :used])  # a strided view would make np.dot copy
+        self._W, self._one, self._rows, self._off = We, one, rows, off
+        self._used = used
+        self._out = slice(off, off + n)
         self._bias = We[:, one].copy()
-        self._corr = [(rows[i], one if j == n else j, delta) for i, j, delta in corrections]
+        self._corr = [(rows[i], one if j == n else off + j, delta)
+                      for i, j, delta in corrections]
         shape = (size,) if not batched else (size, self.batch)
         self._buf = [np.zeros(shape), np.zeros(shape)]
         self._init = init
@@ -194,20 +208,21 @@ class Engine:
                 raise NotImplementedError("batched stepping of threshold_sawtooth neurons in a "
                                           "network with zero-delay synapses")
             self._has = (t1 > t0, c1 > c0, c > 0)
+            self._saw_rows = (s0, s1)
         else:
-            # one clip call covers the clipped linear group and the ramps that follow it
+            # one clip call covers the ramps and the clipped linear group that follows them
             ones = np.ones((c,) + lo.shape[1:])
-            self._lo = np.concatenate([lo, -ones])
-            self._hi = np.concatenate([hi, ones])
+            self._lo = np.concatenate([-ones, lo])
+            self._hi = np.concatenate([ones, hi])
             if batched and self._lo.ndim == 1:
                 self._lo, self._hi = self._lo[:, None], self._hi[:, None]
-            views = [(b[t0:t1], b[c0:s1], b[n:n + c]) for b in self._buf]
-            self._has = (t1 > t0, s1 > c0, c > 0)
+            views = [(b[1 + t0:1 + t1], b[1 + s0:1 + c1], b[1 + n:1 + n + c]) for b in self._buf]
+            self._has = (t1 > t0, c1 > s0, c > 0)
             if batched and np.ndim(thr) == 1:
                 self._thr = np.repeat(thr[:, None], self.batch, axis=1)
             self._thr_list = [float(x) for x in thr] if not batched else None
+            self._saw_rows = (1 + s0, 1 + s1)
         self._views = views
-        self._saw_rows = (s0, s1)
         self._fast = self._make_fast_step() if not (batched or self._general) else None
 
     # inputs --------------------------------------------------------------------------------
@@ -242,7 +257,7 @@ class Engine:
             b[...] = 0.0
             b[self._one] = 1.0
         cur = self._buf[0]
-        cur[:n] = self._init if (self.batch is None or np.ndim(self._init) == 2) \
+        cur[self._out] = self._init if (self.batch is None or np.ndim(self._init) == 2) \
             else self._init[:, None]
         self._cur = 0
         self.t = 0
@@ -272,11 +287,11 @@ class Engine:
     @property
     def outputs(self) -> np.ndarray:
         """A copy of the current outputs in engine order (shape (N,) or (N, B))."""
-        return self._buf[self._cur][: self._n].copy()
+        return self._buf[self._cur][self._out].copy()
 
     def output(self, name: str):
         """The current output of one neuron (a float, or a (B,) array)."""
-        v = self._buf[self._cur][self.net.index[name]]
+        v = self._buf[self._cur][self._off + self.net.index[name]]
         return float(v) if self.batch is None else v.copy()
 
     # stepping ------------------------------------------------------------------------------
@@ -291,7 +306,7 @@ class Engine:
         if self._general:
             self._step_general(src, dst, vt, vc, vp)
         else:
-            np.matmul(self._W, src, out=dst)
+            np.matmul(self._W, src[: self._used], out=dst)
             for i, j, delta in self._corr:
                 dst[i] += delta * src[j]
             if len(self._ext_index):
@@ -307,40 +322,55 @@ class Engine:
                 self._restart_ramps_batched(vp, dst[s0:s1])
         self._cur = nxt
         self.t += 1
-        return dst[: self._n]
+        return dst[self._out]
 
     def _make_fast_step(self):
         """The single-instance step as a closure over prebound arrays: the hot path.
 
-        Per step: one matrix-vector product, one tanh, one clip, a 4-element threshold check.
+        Per step: one matrix-vector product, one tanh, one clip, a 4-element threshold check;
+        groups a network lacks are left out of the closure rather than tested every step.
         """
         W, lo, hi, thr = self._W, self._lo, self._hi, self._thr_list
-        n = self._n
+        used, out_slice = self._used, self._out
         has_t, has_c, has_s = self._has
         frames = []
         for cur in (0, 1):
             src, dst = self._buf[cur], self._buf[1 - cur]
             vt, vc, vp = self._views[1 - cur]
-            frames.append((src, dst, vt if has_t else None, vc if has_c else None,
-                           vp if has_s else None, dst[:n], 1 - cur))
+            frames.append((src[:used], dst, vt, vc, vp, dst[out_slice]))
         dot, tanh, clip = np.dot, np.tanh, _clip
         restart = self._restart_ramps
         engine = self
 
-        def step() -> np.ndarray:
-            src, dst, vt, vc, vp, out, nxt = frames[engine._cur]
-            dot(W, src, dst)
-            if vt is not None:
+        if has_t and has_c and has_s:  # the shape of the paper's controller
+            def step() -> np.ndarray:
+                cur = engine._cur
+                src, dst, vt, vc, vp, out = frames[cur]
+                dot(W, src, dst)
                 tanh(vt, vt)
-            if vc is not None:
                 clip(vc, lo, hi, vc)
-            if vp is not None:
                 p = vp.tolist()
                 if any(map(ne, map(ge, p, thr), engine._up)):
                     restart(p, dst)
-            engine._cur = nxt
-            engine.t += 1
-            return out
+                engine._cur = 1 - cur
+                engine.t += 1
+                return out
+        else:
+            def step() -> np.ndarray:
+                cur = engine._cur
+                src, dst, vt, vc, vp, out = frames[cur]
+                dot(W, src, dst)
+                if has_t:
+                    tanh(vt, vt)
+                if has_c:
+                    clip(vc, lo, hi, vc)
+                if has_s:
+                    p = vp.tolist()
+                    if any(map(ne, map(ge, p, thr), engine._up)):
+                        restart(p, dst)
+                engine._cur = 1 - cur
+                engine.t += 1
+                return out
 
         return step
 
@@ -445,7 +475,7 @@ class Engine:
         n = self._n
         shape = (steps + 1, n) if self.batch is None else (steps + 1, n, self.batch)
         trace = np.empty(shape)
-        trace[0] = self._buf[self._cur][:n]
+        trace[0] = self._buf[self._cur][self._out]
         for k in range(1, steps + 1):
             trace[k] = self.step()
         order = np.asarray(self.net.declared, dtype=np.intp)

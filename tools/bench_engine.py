@@ -1,0 +1,136 @@
+"""Benchmark the engine side by side with its floors, in one run (not a test).
+
+Prints, for networks/dung_beetle.yaml (N = 118 neurons incl. 4 PCPG sawtooth units):
+  * single-instance Engine.step against a bare `np.dot(W, o, out=a)` of the compiled W;
+  * the same step against a naive per-neuron Python loop (adjacency lists, math.tanh);
+  * batched B = 1, 64, 1024, 16384: instance-steps/s, and the ratio to a bare matmul of the
+    same shape (the engine's own (N+C+1)^2 matrix times an (N+C+1, B) state);
+  * load + check + compile time.
+The last line is `ratio_vs_floor=X` (single step / bare dot; target <= 2).
+Usage: python tools/bench_engine.py [--quick]
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from netspec.engine import Engine  # noqa: E402
+from netspec.load import load  # noqa: E402
+
+NET = ROOT / "networks" / "dung_beetle.yaml"
+
+
+def per_step(fn, n: int, repeats: int) -> list[float]:
+    """Seconds per call of fn over `repeats` timed blocks of n calls (after one warm-up)."""
+    for _ in range(min(n, 200)):
+        fn()
+    out = []
+    for _ in range(repeats):
+        t = time.perf_counter_ns()
+        for _ in range(n):
+            fn()
+        out.append((time.perf_counter_ns() - t) / n * 1e-9)
+    return out
+
+
+def naive_stepper(resolved, inputs):
+    """A straightforward per-neuron port: adjacency lists, string dispatch, two phases."""
+    names = [n.name for n in resolved.neurons]
+    idx = {n: i for i, n in enumerate(names)}
+    incoming = [[] for _ in names]
+    for s in resolved.synapses:
+        incoming[idx[s.post]].append((idx[s.pre], s.weight.value))
+    bias = [n.bias.value + inputs.get(n.name, 0.0) for n in resolved.neurons]
+    kinds = [n.type + ("_clipped" if "clip_lo" in n.params else "") for n in resolved.neurons]
+    params = [{k: v.value for k, v in n.params.items()} for n in resolved.neurons]
+    state = {"o": [n.init.value for n in resolved.neurons],
+             "saw": {i: [None, 0, False, p.get("initial_rise_steps", 0.0),
+                         p.get("initial_fall_steps", 0.0)]
+                     for i, p in enumerate(params) if kinds[i] == "threshold_sawtooth"}}
+
+    def step():
+        o = state["o"]
+        a = [bias[i] + sum(w * o[j] for j, w in incoming[i]) for i in range(len(o))]
+        new = []
+        for i, ai in enumerate(a):
+            k = kinds[i]
+            if k == "tanh":
+                new.append(math.tanh(ai))
+            elif k == "linear":
+                new.append(ai)
+            elif k == "linear_clipped":
+                new.append(min(max(ai, params[i]["clip_lo"]), params[i]["clip_hi"]))
+            else:
+                st = state["saw"][i]
+                up = ai >= params[i]["threshold"]
+                if up == st[0]:
+                    st[1] += 1
+                else:
+                    if st[2]:
+                        st[3 if st[0] else 4] = st[1]
+                    st[2], st[0], st[1] = st[0] is not None, up, 1
+                d = st[3] if up else st[4]
+                y = (2 * st[1] / d - 1 if up else 1 - 2 * st[1] / d) if d else (1 if up else -1)
+                new.append(min(max(y, -1.0), 1.0))
+        state["o"] = new
+    return step
+
+
+def main() -> None:
+    quick = "--quick" in sys.argv
+    reps = 5 if quick else 15
+    t0 = time.perf_counter()
+    loaded = load(NET)
+    t_load = time.perf_counter() - t0
+    net = loaded.compiled
+    inputs = dict(net.behaviours["forward_walking"])
+    print(f"network: {NET.relative_to(ROOT)}  N = {net.n} neurons, "
+          f"{len(loaded.resolved.synapses)} synapses, compiled W {net.W.shape}, "
+          f"nnz {np.count_nonzero(net.W)}")
+    print(f"numpy {np.__version__}; load + check + compile: {t_load * 1e3:.1f} ms")
+
+    engine = Engine(net, inputs=inputs)
+    W = np.ascontiguousarray(net.W)
+    o = np.ones(net.n + 1)
+    a = np.empty_like(o)
+    naive = naive_stepper(loaded.resolved, inputs)
+    n = 20000 if quick else 50000
+    # interleave the floor and the step so drift affects both alike
+    floor, step = [], []
+    for _ in range(reps):
+        floor += per_step(lambda: np.dot(W, o, out=a), n, 1)
+        step += per_step(engine.step, n, 1)
+    slow = per_step(naive, 500 if quick else 2000, max(3, reps // 3))
+    f_med, s_med, n_med = (statistics.median(x) * 1e6 for x in (floor, step, slow))
+    print("\nsingle instance (median of repeats, us/step):")
+    print(f"  bare np.dot(W, o, out=a)      {f_med:8.3f}   (min {min(floor) * 1e6:.3f})")
+    print(f"  Engine.step                   {s_med:8.3f}   (min {min(step) * 1e6:.3f})")
+    print(f"  naive per-neuron Python loop  {n_med:8.3f}")
+    print(f"  step / floor = {s_med / f_med:.2f}   naive / step = {n_med / s_med:.1f}x faster")
+
+    print("\nbatched (instance-steps/s; ratio = bare matmul time / engine step time):")
+    for B in (1, 64, 1024, 16384):
+        eng = Engine(net, batch=B, inputs=inputs)
+        We = eng._W  # the engine's own matrix: rows = state, columns = state entries used
+        src = np.ones((We.shape[1], B))
+        dst = np.empty((We.shape[0], B))
+        inner = max(2, int(20000 / (1 + B / 8)))
+        r = 3 if B >= 16384 else reps
+        mm = statistics.median(per_step(lambda: np.matmul(We, src, out=dst), inner, r))
+        st = statistics.median(per_step(eng.step, inner, r))
+        print(f"  B = {B:5d}: {B / st / 1e6:8.3f} M inst-steps/s   matmul alone "
+              f"{B / mm / 1e6:8.3f} M/s   ratio {mm / st:.2f}")
+    print(f"\nratio_vs_floor={s_med / f_med:.2f}")
+
+
+if __name__ == "__main__":
+    main()
