@@ -71,13 +71,34 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, metavar="DIR")
     p.add_argument("--plot", nargs="?", const="", default=None, metavar="NEURONS",
                    help="also write traces.png; optionally a comma-separated list of neurons")
+
+    p = sub.add_parser("render", help="draw the network (graphviz): .svg, .png, .pdf or .dot")
+    p.add_argument("file", metavar="FILE")
+    p.add_argument("-o", "--output", required=True, metavar="OUT")
+    p.add_argument("--expand", action="store_true", help="draw the neurons inside modules")
+    p.add_argument("--weights", action="store_true", help="label synapses with their weights")
+    p.add_argument("--behaviour", metavar="B", help="grey out what is inactive in behaviour B")
+
+    p = sub.add_parser("lint", help="warnings for valid but likely wrong networks")
+    p.add_argument("files", nargs="+", metavar="FILE")
+
+    sub.add_parser("schema", help="print the JSON Schema of the network format")
+
+    p = sub.add_parser("diff", help="semantic diff of two networks")
+    p.add_argument("a", metavar="A")
+    p.add_argument("b", metavar="B")
+    p.add_argument("-o", "--output", metavar="OUT", help="also draw B with the changes marked")
+    p.add_argument("--expand", action="store_true", help="draw the neurons inside modules")
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        return {"check": cmd_check, "info": cmd_info, "simulate": cmd_simulate}[args.command](args)
+        commands = {"check": cmd_check, "info": cmd_info, "simulate": cmd_simulate,
+                    "render": cmd_render, "lint": cmd_lint, "schema": cmd_schema,
+                    "diff": cmd_diff}
+        return commands[args.command](args)
     except NetspecError as exc:
         _print_diagnostics(exc.diagnostics)
         return 1
@@ -196,6 +217,72 @@ def cmd_simulate(args) -> int:
         files=written + ["manifest.json"]))
     print(f"wrote {', '.join(str(out / w) for w in written)} ({args.steps} steps, "
           f"{len(names)} neurons)")
+    return 0
+
+
+def cmd_render(args) -> int:
+    from .render import FORMATS, RenderOptions, active_neurons, network_dot, render
+    fmt = Path(args.output).suffix.lstrip(".").lower()
+    if fmt not in FORMATS:
+        raise NetspecError([Diagnostic("bad-format", f"-o {args.output}: unknown format "
+                                       f"{fmt or '(none)'!r}; use .svg, .png, .pdf or .dot",
+                                       None)])
+    loaded = _load(args.file)
+    options = RenderOptions(expand=args.expand, weights=args.weights)
+    if args.behaviour is not None:
+        net = loaded.compiled
+        if args.behaviour not in net.behaviours:
+            raise NetspecError([Diagnostic(
+                "unknown-behaviour", f"--behaviour: network {net.name!r} has no behaviour "
+                f"{args.behaviour!r}", None, hint=did_you_mean(args.behaviour, net.behaviours)
+                or "it declares no behaviours")])
+        options.active = active_neurons(loaded.resolved, net, dict(net.behaviours[args.behaviour]))
+        options.title = f"{net.name}: behaviour {args.behaviour}"
+    render(network_dot(loaded.resolved, options), args.output)
+    print(f"wrote {args.output}")
+    return 0
+
+
+def cmd_lint(args) -> int:
+    """Warnings never fail: exit 0 unless a file is invalid (then 1, as `check`)."""
+    from .lint import lint
+    failed = 0
+    for file in args.files:
+        try:
+            loaded = _load(file)
+        except NetspecError as exc:
+            _print_diagnostics(exc.diagnostics)
+            failed += 1
+            continue
+        found = lint(loaded)
+        _print_diagnostics(found)
+        warnings = sum(1 for d in found if d.severity == "warning")
+        print(f"{file}: {warnings} warning(s)")
+    return 1 if failed else 0
+
+
+def cmd_schema(args) -> int:
+    from .spec import json_schema
+    print(json.dumps(json_schema(), indent=2))
+    return 0
+
+
+def cmd_diff(args) -> int:
+    from .diff import diff_networks, format_changes, highlights
+    a, b = _load(args.a), _load(args.b)
+    changes = diff_networks(a.resolved, b.resolved)
+    sys.stdout.write(format_changes(changes, args.a, args.b))
+    if args.output:
+        from .render import RenderOptions, network_dot, render
+        nodes, edges, removed = highlights(a.resolved, b.resolved, changes)
+        counts = {op: sum(1 for c in changes if c.op == op) for op in "+-~"}
+        title = (f"{Path(args.a).name} -> {Path(args.b).name}: {counts['+']} added (green), "
+                 f"{counts['-']} removed (red), {counts['~']} changed (orange)")
+        options = RenderOptions(expand=args.expand, weights=True, title=title,
+                                highlight_nodes=nodes, highlight_edges=edges,
+                                extra_edges=removed)
+        render(network_dot(b.resolved, options), args.output)
+        print(f"wrote {args.output}")
     return 0
 
 

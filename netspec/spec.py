@@ -68,8 +68,9 @@ class _NeuronBase(_Model):
     id: Ident
     bias: Expr = 0.0
     init: Expr = Field(0.0, description="initial output o(0)")
-    role: Literal["input", "hidden", "motor"] | None = Field(
-        None, description="input: set by behaviours or sensors; motor: drives an actuator")
+    role: Literal["input", "hidden", "motor", "output"] | None = Field(
+        None, description="input: set by behaviours or sensors; motor: drives an actuator; "
+        "output: read from outside, but not an actuator")
     doc: str | None = Field(None, description="free text; shown in diagrams")
 
 
@@ -389,3 +390,17 @@ def _step_type(tp: Any, part: Any) -> Any:
     if origin is dict and len(args) == 2:
         return args[1]
     return None
+
+
+def json_schema() -> dict:
+    """The JSON Schema of netspec files (a network or a module file), for editors."""
+    from pydantic.json_schema import models_json_schema
+    refs, schema = models_json_schema([(NetworkSpec, "validation"), (ModuleSpec, "validation")],
+                                      by_alias=True, title="netspec file (format 1)")
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": schema["title"],
+        "description": "A netspec network file (with 'name') or module file (with 'module').",
+        "oneOf": [refs[(NetworkSpec, "validation")], refs[(ModuleSpec, "validation")]],
+        "$defs": schema["$defs"],
+    }

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=netspec.schema.json
 # The complete modular neural controller of the dung beetle-like robot
 # (Leung, Billeschou & Manoonpong, ALIFE 2018, Fig. 2(a)): 1 CPG, 4 PCPG, 12 VRN, 4 input
 # neurons I1-I4 (one per behaviour, Table 1), 6 hidden neurons H1-H6 and 18 motor neurons

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=netspec.schema.json
 # A generic feed-forward chain with same-step (zero-delay) synapses: a sine-like drive from a
 # two-neuron oscillator passes through a gain stage, a squashing stage and a clipped output,
 # all within one network step (evaluated in topological order). A leaky integrator on the

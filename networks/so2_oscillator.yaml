@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=netspec.schema.json
 # The smallest useful network: a bare SO(2) oscillator, written out without modules.
 # Nothing here is specific to any robot; it is DESIGN.md's example of the core format.
 netspec: 1

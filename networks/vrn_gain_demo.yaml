@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=netspec.schema.json
 # Three multipliers built from the `vrn` neuron type, fed by one slow ramp and three constant
 # gains: shows the compound neuron type and its phase inversion for a negative gain.
 netspec: 1
@@ -10,9 +11,9 @@ neurons:
   - {id: gain_full, type: linear, bias: 1.0}
   - {id: gain_half, type: linear, bias: 0.5}
   - {id: gain_neg, type: linear, bias: -0.5}
-  - {id: out_full, type: vrn}
-  - {id: out_half, type: vrn}
-  - {id: out_neg, type: vrn}
+  - {id: out_full, type: vrn, role: output}
+  - {id: out_half, type: vrn, role: output}
+  - {id: out_neg, type: vrn, role: output}
 synapses:
   - {from: signal, to: out_full.x, weight: w_x}
   - {from: signal, to: out_half.x, weight: w_x}

@@ -1,4 +1,8 @@
-"""Regenerate the figures the README shows (run from anywhere; nothing imports this)."""
+"""Regenerate the figures the README shows (nothing imports this).
+
+  python tools/make_figures.py          # rewrite docs/images/*
+  python tools/make_figures.py --check  # exit 1 if the committed diagram source is stale
+"""
 
 import subprocess
 import sys
@@ -6,18 +10,47 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from netspec.load import load  # noqa: E402
+from netspec.render import network_dot, render  # noqa: E402
+
+IMAGES = ROOT / "docs" / "images"
+NETWORK = ROOT / "networks" / "dung_beetle.yaml"
+DIAGRAM_DOT = IMAGES / "dung_beetle.dot"
 
 
-def main() -> None:
+def diagram_source() -> str:
+    # rendered from the repository root so the file names in the DOT text are relative
+    return network_dot(load(NETWORK.relative_to(ROOT)).resolved)
+
+
+def main() -> int:
+    import os
+    os.chdir(ROOT)
+    if "--check" in sys.argv:
+        fresh = diagram_source()
+        if DIAGRAM_DOT.read_text() != fresh:
+            print(f"{DIAGRAM_DOT.relative_to(ROOT)} is stale: run python tools/make_figures.py")
+            return 1
+        print("figures up to date")
+        return 0
+    dot = diagram_source()
+    DIAGRAM_DOT.write_text(dot)
+    for suffix in ("svg", "png"):
+        render(dot, IMAGES / f"dung_beetle.{suffix}")
     with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run([sys.executable, "-m", "netspec.cli", "simulate",
-                        str(ROOT / "networks" / "dung_beetle.yaml"), "--behaviour",
-                        "forward_walking", "--steps", "300", "--out", tmp, "--plot"],
-                       check=True, cwd=ROOT)
-        target = ROOT / "docs" / "images" / "dung_beetle_forward_walking.png"
-        target.write_bytes((Path(tmp) / "traces.png").read_bytes())
-        print(f"wrote {target.relative_to(ROOT)}")
+        subprocess.run([sys.executable, "-m", "netspec.cli", "simulate", str(NETWORK),
+                        "--behaviour", "forward_walking", "--steps", "300", "--out", tmp,
+                        "--plot"], check=True)
+        (IMAGES / "dung_beetle_forward_walking.png").write_bytes(
+            (Path(tmp) / "traces.png").read_bytes())
+    subprocess.run([sys.executable, "-m", "netspec.cli", "render", str(NETWORK), "-o",
+                    str(IMAGES / "dung_beetle_ball_rolling_slope.svg"), "--behaviour",
+                    "ball_rolling_slope"], check=True)
+    print(f"wrote {', '.join(p.name for p in sorted(IMAGES.iterdir()))}")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

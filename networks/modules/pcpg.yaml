@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../netspec.schema.json
 # CPG post-processing unit (PCPG): a threshold neuron plus a sawtooth generator.
 # [SRC] lab class PCPG (gorobots_edu utils/ann-library/pcpg.cpp): threshold 0.85.
 # With the CPG at MI = 0.03 the +1 phase lasts ~15 steps (fast rise = swing) and the -1

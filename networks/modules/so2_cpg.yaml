@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../netspec.schema.json
 # SO(2)-type neural oscillator: the CPG of the dung beetle controller.
 # Pasemann's two-neuron oscillator as used by Manoonpong et al. 2013 and the ALIFE 2018 paper.
 # Numbers: [SRC] lab code (gorobots_edu so2cpg / ModularNeuralControl), [PAPER] MI = 0.03.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../netspec.schema.json
 # Velocity regulating network (VRN): a 2-4-1 tanh network trained to multiply its inputs.
 # [SRC] lab class VRN (gorobots_edu utils/ann-library/vrn.cpp; Manoonpong, Pasemann &
 # Woergoetter 2008). Output ~ k * x * y: with input weights 1.75 (from a PCPG) and 1 (from H),
