@@ -88,6 +88,53 @@ class Parameter:
 
 
 @dataclass(frozen=True)
+class MotorMap:
+    neuron: str
+    actuator: str
+    lo_deg: float
+    hi_deg: float
+    sign: int
+    span: SourceSpan | None
+
+
+@dataclass(frozen=True)
+class SignalMap:
+    name: str
+    sensor: str
+    transform: str
+    lowpass: float
+    span: SourceSpan | None
+
+
+@dataclass(frozen=True)
+class RobotMap:
+    model_dir: str
+    motors: tuple[MotorMap, ...]
+    signals: tuple[SignalMap, ...]
+    inputs: Mapping[str, str]          # input neuron -> signal name
+    span: SourceSpan | None
+
+
+@dataclass(frozen=True)
+class SwitchRule:
+    source: str
+    target: str
+    signal: str
+    above: float | None
+    below: float | None
+    for_steps: int
+    span: SourceSpan | None
+
+
+@dataclass(frozen=True)
+class TunableParameter:
+    name: str
+    lo: float
+    hi: float
+    span: SourceSpan | None
+
+
+@dataclass(frozen=True)
 class ResolvedNetwork:
     name: str
     file: str
@@ -99,7 +146,11 @@ class ResolvedNetwork:
     behaviours: Mapping[str, Mapping[str, float]]
     behaviour_docs: Mapping[str, str | None]
     default_behaviour: str | None
+    behaviour_direction: Mapping[str, int] = field(default_factory=dict)
     is_module: bool = False
+    robot: RobotMap | None = None
+    switches: tuple[SwitchRule, ...] = ()
+    tunable: tuple[TunableParameter, ...] = ()
 
     def neuron(self, name: str) -> PrimitiveNeuron:
         for n in self.neurons:
@@ -470,6 +521,7 @@ def resolve(spec: NetworkSpec | ModuleSpec, node: Node, file: str) -> ResolvedNe
                    (str(Path(file).resolve()),))
     behaviours: dict[str, dict[str, float]] = {}
     docs: dict[str, str | None] = {}
+    directions: dict[str, int] = {}
     if isinstance(spec, ModuleSpec):
         mdef = _ModuleDef(spec.module, spec, node, file, file)
         r.ports(mdef, top, "inputs")
@@ -489,10 +541,16 @@ def resolve(spec: NetworkSpec | ModuleSpec, node: Node, file: str) -> ResolvedNe
                     values[prim] = v.value
             behaviours[bname] = values
             docs[bname] = beh.description
+            directions[bname] = 1 if beh.direction == "forward" else -1
         if spec.default_behaviour is not None and spec.default_behaviour not in spec.behaviours:
             diag.error("unknown-behaviour", f"default_behaviour {spec.default_behaviour!r} is not "
                        "declared", node.at(("default_behaviour",))[0],
                        hint=did_you_mean(spec.default_behaviour, spec.behaviours))
+    robot, switches, tunable = None, (), ()
+    if isinstance(spec, NetworkSpec):
+        robot = _robot(spec, node, file, top, r, scope_ir, diag)
+        switches = _switches(spec, node, r, scope_ir, diag)
+        tunable = _tunable(spec, node, r, diag)
     for n in r.neurons:
         for what, v in (("bias", n.bias), ("init", n.init)):
             if not math.isfinite(v.value):
@@ -502,5 +560,109 @@ def resolve(spec: NetworkSpec | ModuleSpec, node: Node, file: str) -> ResolvedNe
     return ResolvedNetwork(
         name=name, file=file, rate_hz=rate, parameters=tuple(net_params),
         neurons=tuple(r.neurons), synapses=tuple(r.synapses), instances=tuple(r.instances),
-        behaviours=behaviours, behaviour_docs=docs,
-        default_behaviour=getattr(spec, "default_behaviour", None), is_module=is_module)
+        behaviours=behaviours, behaviour_docs=docs, behaviour_direction=directions,
+        default_behaviour=getattr(spec, "default_behaviour", None), is_module=is_module,
+        robot=robot, switches=switches, tunable=tunable)
+
+
+def _robot(spec, node, file, top, r, scope_ir, diag) -> RobotMap | None:
+    if spec.robot is None:
+        return None
+    rb = spec.robot
+    motors = []
+    for ref, mb in rb.motors.items():
+        path = ("robot", "motors", ref)
+        prim = top.sources.get(ref)
+        if prim is None:
+            diag.error("unknown-neuron", f"robot.motors: no neuron named {ref!r}",
+                       node.key_at(path), hint=did_you_mean(ref, top.sources))
+            continue
+        lo = r.value(mb.range_deg[0], scope_ir, node, path + ("range_deg", 0), "range_deg")
+        hi = r.value(mb.range_deg[1], scope_ir, node, path + ("range_deg", 1), "range_deg")
+        if lo is None or hi is None:
+            continue
+        if not lo.value < hi.value:
+            diag.error("bad-value", f"robot.motors.{ref}: range_deg [{lo.value:g}, {hi.value:g}] "
+                       "needs min < max", node.at(path + ("range_deg",))[0])
+            continue
+        motors.append(MotorMap(prim, mb.actuator, lo.value, hi.value, mb.sign,
+                               node.at(path + ("actuator",))[0]))
+    bound = {m.neuron for m in motors}
+    for n in r.neurons:
+        if n.role == "motor" and n.name not in bound:
+            diag.error("unbound-motor", f"motor neuron {n.name!r} has no actuator under "
+                       "robot.motors", n.span,
+                       hint="bind it, or drop 'role: motor' if it drives nothing")
+    signals = []
+    for name, sb in rb.signals.items():
+        v = r.value(sb.lowpass, scope_ir, node, ("robot", "signals", name, "lowpass"), "lowpass")
+        if v is None:
+            continue
+        if not 0 < v.value <= 1:
+            diag.error("bad-value", f"robot.signals.{name}.lowpass must be in (0, 1], got "
+                       f"{v.value:g}", node.at(("robot", "signals", name, "lowpass"))[0])
+        signals.append(SignalMap(name, sb.sensor, sb.transform, v.value,
+                                 node.at(("robot", "signals", name, "sensor"))[0]))
+    inputs = {}
+    names = {s_.name for s_ in signals}
+    for ref, sig in rb.inputs.items():
+        prim = top.targets.get(ref)
+        if prim is None:
+            diag.error("unknown-neuron", f"robot.inputs: no neuron named {ref!r}",
+                       node.key_at(("robot", "inputs", ref)), hint=did_you_mean(ref, top.targets))
+        elif sig not in names:
+            diag.error("unknown-signal", f"robot.inputs.{ref}: no signal named {sig!r}",
+                       node.at(("robot", "inputs", ref))[0], hint=did_you_mean(sig, names))
+        else:
+            inputs[prim] = sig
+    model_dir = str((Path(file).parent / rb.model).resolve())
+    if not Path(model_dir, "scene.xml").is_file():
+        diag.error("model-not-found", f"robot.model {rb.model!r}: no scene.xml in {model_dir}",
+                   node.at(("robot", "model"))[0])
+    return RobotMap(model_dir, tuple(motors), tuple(signals), inputs, node.at(("robot",))[0])
+
+
+def _switches(spec, node, r, scope_ir, diag) -> tuple[SwitchRule, ...]:
+    out = []
+    signals = set(spec.robot.signals) if spec.robot else set()
+    for i, sw in enumerate(spec.switches):
+        path = ("switches", i)
+        ok = True
+        for key, name in (("from", sw.from_), ("to", sw.to)):
+            if name not in spec.behaviours:
+                diag.error("unknown-behaviour", f"switches[{i}].{key}: no behaviour {name!r}",
+                           node.at(path + (key,))[0], hint=did_you_mean(name, spec.behaviours))
+                ok = False
+        if sw.signal not in signals:
+            diag.error("unknown-signal", f"switches[{i}].signal: no signal {sw.signal!r} under "
+                       "robot.signals", node.at(path + ("signal",))[0],
+                       hint=did_you_mean(sw.signal, signals))
+            ok = False
+        limits = {}
+        for key in ("above", "below"):
+            raw = getattr(sw, key)
+            if raw is not None:
+                v = r.value(raw, scope_ir, node, path + (key,), key)
+                ok = ok and v is not None
+                limits[key] = v.value if v is not None else None
+        if ok:
+            out.append(SwitchRule(sw.from_, sw.to, sw.signal, limits.get("above"),
+                                  limits.get("below"), sw.for_steps, node.at(path)[0]))
+    return tuple(out)
+
+
+def _tunable(spec, node, r, diag) -> tuple[TunableParameter, ...]:
+    out = []
+    for name, t in spec.tunable.items():
+        span = node.key_at(("tunable", name))
+        if name not in r.network_params:
+            diag.error("undefined-parameter", f"tunable: no parameter named {name!r}", span,
+                       hint=did_you_mean(name, r.network_params))
+            continue
+        value = r.network_params[name]
+        if not t.min <= value <= t.max:
+            diag.error("bad-value", f"tunable {name}: its value {value:g} is outside "
+                       f"[{t.min:g}, {t.max:g}]", span)
+            continue
+        out.append(TunableParameter(name, t.min, t.max, span))
+    return tuple(out)

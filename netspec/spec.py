@@ -183,6 +183,70 @@ class Behaviour(_Model):
 
     description: str | None = None
     inputs: dict[Ref, Expr] = Field(default_factory=dict)
+    direction: Literal["forward", "backward"] = Field(
+        "forward", description="which way the robot travels (along its x axis) in this "
+        "behaviour: scenes put ramps that way and runs judge progress by it")
+
+
+class MotorBinding(_Model):
+    """Motor neuron -> actuator: the output range [-1, 1] maps onto [min, max] degrees."""
+
+    actuator: str
+    range_deg: tuple[Expr, Expr] = Field(description="joint angle at output -1 and +1 (deg)")
+    sign: Literal[1, -1] = Field(1, description="-1 maps output +1 to the range minimum")
+
+
+class SignalBinding(_Model):
+    """A named signal computed from MuJoCo sensors, for switching rules, inputs and plots."""
+
+    sensor: str
+    transform: Literal["value", "pitch_deg", "roll_deg"] = Field(
+        "value", description="pitch_deg/roll_deg: degrees from a frame axis sensor "
+        "(nose-down / right-side-down positive)")
+    lowpass: Expr = Field(1.0, description="BS(t) = a*x(t) + (1-a)*BS(t-1) per network step; "
+                          "1 = no filter")
+
+
+class RobotBinding(_Model):
+    """How the network drives a MuJoCo model; checked against the compiled model."""
+
+    model: str = Field(description="model folder (relative to this file) with its scene.xml")
+    motors: dict[Ref, MotorBinding]
+    signals: dict[Ident, SignalBinding] = Field(default_factory=dict)
+    inputs: dict[Ref, Ident] = Field(default_factory=dict,
+                                     description="input neuron -> signal fed to it each step")
+
+
+class Switch(_Model):
+    """Sensor-driven behaviour switching: `from` -> `to` when `signal` stays above (or below)
+    a threshold for `for_steps` consecutive network steps."""
+
+    from_: Ident = Field(alias="from")
+    to: Ident
+    signal: Ident
+    above: Expr | None = None
+    below: Expr | None = None
+    for_steps: int = Field(1, ge=1)
+
+    @model_validator(mode="after")
+    def _one_threshold(self) -> "Switch":
+        if (self.above is None) == (self.below is None):
+            raise PydanticCustomError("bad-value", "a switch needs exactly one of 'above' or "
+                                      "'below'")
+        return self
+
+
+class Tunable(_Model):
+    """A parameter `netspec tune` may change, within [min, max]."""
+
+    min: float
+    max: float
+
+    @model_validator(mode="after")
+    def _order(self) -> "Tunable":
+        if not self.min < self.max:
+            raise PydanticCustomError("bad-value", "tunable range needs min < max")
+        return self
 
 
 class NetworkSpec(_Body):
@@ -191,6 +255,9 @@ class NetworkSpec(_Body):
     rate_hz: Expr = Field(description="network update rate")
     behaviours: dict[Ident, Behaviour] = Field(default_factory=dict)
     default_behaviour: Ident | None = None
+    robot: RobotBinding | None = None
+    switches: list[Switch] = Field(default_factory=list)
+    tunable: dict[Ident, Tunable] = Field(default_factory=dict)
 
 
 class ModuleSpec(_Body):

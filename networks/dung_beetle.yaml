@@ -37,30 +37,54 @@ parameters:
   w_FT_front: 0.0
   w_FT_middle: 0.0
   w_FT_hind: 0.0
+  bs_threshold: 2.0   # deg [STAND-IN]: level-ground rolling baseline (~ -1) + 3 (feasibility-slope.md)
   # joint biases per behaviour, as normalised motor values in [-1, 1] [STAND-IN]:
   # beta = 2 (angle - min) / (max - min) - 1 for the joint's binding range.
-  # walking (I1, I2): feasibility-walking set A, level posture (BC mid-range, CF 15/30/45,
-  # FT 105/120/135 deg on ranges BC mid, CF [-30, 60]/[0, 90]/[0, 90], FT [0, 180])
+  # walking (I1, I2): feasibility-walking.md's level posture, BC 25/0/-25, CF 15/30/45 and FT
+  # 105/120/135 deg (front/middle/hind), on the binding ranges below
   b_walk_BC_front: 0
-  b_walk_BC_middle: 0
-  b_walk_BC_hind: 0
-  b_walk_CF_front: 0
-  b_walk_CF_middle: -0.333
-  b_walk_CF_hind: 0
-  b_walk_FT_front: 0.167
-  b_walk_FT_middle: 0.333
-  b_walk_FT_hind: 0.5
-  # ball rolling (I3, I4): the slope study's posture (front/middle walk, hind legs held
-  # back as a fork), feasibility-slope.md; to be retuned with the robot model
+  b_walk_BC_middle: 0.486
+  b_walk_BC_hind: 0.471
+  b_walk_CF_front: -0.462
+  b_walk_CF_middle: -0.286
+  b_walk_CF_hind: -0.071
+  b_walk_FT_front: 0.4
+  b_walk_FT_middle: 0.6
+  b_walk_FT_hind: 0.8
+  # ball rolling (I3, I4): feasibility-slope.md's posture: front and middle legs walk,
+  # hind legs held straight back as a fork (BC -90, CF 30, FT 90 deg) pushing the ball
   b_roll_BC_front: 0
-  b_roll_BC_middle: 0.49
-  b_roll_BC_hind: -0.29
-  b_roll_CF_front: -0.46
-  b_roll_CF_middle: -0.29
-  b_roll_CF_hind: -0.29
+  b_roll_BC_middle: 0.486
+  b_roll_BC_hind: -0.294
+  b_roll_CF_front: -0.462
+  b_roll_CF_middle: -0.286
+  b_roll_CF_hind: -0.286
   b_roll_FT_front: 0.4
   b_roll_FT_middle: 0.6
   b_roll_FT_hind: 0.2
+  # hidden-neuron gains per behaviour [STAND-IN], one per leg pair and joint group; the VRN
+  # turns a gain H into a swing of v(H) * half the joint range (v(1) = 0.60, v(0.5) = 0.41).
+  # walking: forward; backward walking negates the BC gains only [PAPER: BC reverses]
+  g_walk_BC_front: 1.0
+  g_walk_BC_middle: 0.37
+  g_walk_BC_hind: 0.105
+  g_walk_CF_front: 0.51
+  g_walk_CF_middle: 0.475
+  g_walk_CF_hind: 0.475
+  # ball rolling, level ground: front and middle legs walk backward, hind legs still
+  g_roll_BC_front: -0.8
+  g_roll_BC_middle: -0.8
+  g_roll_BC_hind: 0.0
+  g_roll_CF_front: 0.5
+  g_roll_CF_middle: 0.5
+  g_roll_CF_hind: 0.0
+  # ball rolling, slope: a slower middle stroke keeps the ball at the ramp foot
+  g_slope_BC_front: -0.8
+  g_slope_BC_middle: -0.5
+  g_slope_BC_hind: 0.0
+  g_slope_CF_front: 0.5
+  g_slope_CF_middle: 0.5
+  g_slope_CF_hind: 0.0
 
 neurons:
   # input neurons: linear buffers [PAPER], set by the behaviours below
@@ -120,32 +144,32 @@ synapses:
   - {from: CPG.C1, to: PCPG2.in, weight: -1}
   - {from: CPG.C2, to: PCPG3.in, weight: 1}
   - {from: CPG.C2, to: PCPG4.in, weight: -1}
-  # inputs -> hidden: H_i = sum_j w_ij I_j [STAND-IN, controller.md 4.3]; with one-hot inputs
-  # each column is the gain set of one behaviour (I1 fwd, I2 bwd, I3 roll flat, I4 roll slope)
-  - {from: I1, to: H1, weight: 1}
-  - {from: I2, to: H1, weight: -1}
-  - {from: I3, to: H1, weight: -0.5}
-  - {from: I4, to: H1, weight: -0.5}
-  - {from: I1, to: H2, weight: 1}
-  - {from: I2, to: H2, weight: -1}
-  - {from: I3, to: H2, weight: 0.5}
-  - {from: I4, to: H2, weight: 0.5}
-  - {from: I1, to: H3, weight: 0.2}
-  - {from: I2, to: H3, weight: -0.2}
-  - {from: I3, to: H3, weight: 0.5}
-  - {from: I4, to: H3, weight: 1.0}
-  - {from: I1, to: H4, weight: 1}
-  - {from: I2, to: H4, weight: 1}
-  - {from: I3, to: H4, weight: 1}
-  - {from: I4, to: H4, weight: 1}
-  - {from: I1, to: H5, weight: 1}
-  - {from: I2, to: H5, weight: 1}
-  - {from: I3, to: H5, weight: 0.5}
-  - {from: I4, to: H5, weight: 0.5}
-  - {from: I1, to: H6, weight: 1}
-  - {from: I2, to: H6, weight: 1}
-  - {from: I3, to: H6, weight: 0.5}
-  - {from: I4, to: H6, weight: 1.0}
+  # inputs -> hidden: H_i = sum_j w_ij I_j; with one-hot inputs each input carries the gain
+  # set of one behaviour (I1 fwd, I2 bwd, I3 roll flat, I4 roll slope)
+  - {from: I1, to: H1, weight: g_walk_BC_front}
+  - {from: I2, to: H1, weight: -g_walk_BC_front}
+  - {from: I3, to: H1, weight: g_roll_BC_front}
+  - {from: I4, to: H1, weight: g_slope_BC_front}
+  - {from: I1, to: H2, weight: g_walk_BC_middle}
+  - {from: I2, to: H2, weight: -g_walk_BC_middle}
+  - {from: I3, to: H2, weight: g_roll_BC_middle}
+  - {from: I4, to: H2, weight: g_slope_BC_middle}
+  - {from: I1, to: H3, weight: g_walk_BC_hind}
+  - {from: I2, to: H3, weight: -g_walk_BC_hind}
+  - {from: I3, to: H3, weight: g_roll_BC_hind}
+  - {from: I4, to: H3, weight: g_slope_BC_hind}
+  - {from: I1, to: H4, weight: g_walk_CF_front}
+  - {from: I2, to: H4, weight: g_walk_CF_front}
+  - {from: I3, to: H4, weight: g_roll_CF_front}
+  - {from: I4, to: H4, weight: g_slope_CF_front}
+  - {from: I1, to: H5, weight: g_walk_CF_middle}
+  - {from: I2, to: H5, weight: g_walk_CF_middle}
+  - {from: I3, to: H5, weight: g_roll_CF_middle}
+  - {from: I4, to: H5, weight: g_slope_CF_middle}
+  - {from: I1, to: H6, weight: g_walk_CF_hind}
+  - {from: I2, to: H6, weight: g_walk_CF_hind}
+  - {from: I3, to: H6, weight: g_roll_CF_hind}
+  - {from: I4, to: H6, weight: g_slope_CF_hind}
   # PCPG x H -> VRN [INFERRED wiring, controller.md 4.2 table]
   - {from: PCPG1.out, to: VRN1.x, weight: w_pcpg_vrn}
   - {from: H1, to: VRN1.y, weight: w_h_vrn}
@@ -268,13 +292,84 @@ behaviours:   # Table 1 [PAPER]
   forward_walking:
     description: "Locomotion: forward walking"
     inputs: {I1: 1, I2: 0, I3: 0, I4: 0}
+    direction: forward
   backward_walking:
     description: "Locomotion: backward walking"
     inputs: {I1: 0, I2: 1, I3: 0, I4: 0}
+    direction: backward
   ball_rolling_flat:
     description: "Ball rolling: flat ground"
     inputs: {I1: 0, I2: 0, I3: 1, I4: 0}
+    direction: backward
   ball_rolling_slope:
     description: "Ball rolling: sloped ground"
     inputs: {I1: 0, I2: 0, I3: 0, I4: 1}
+    direction: backward
 default_behaviour: forward_walking
+
+switches:   # [PAPER] body inclination above a threshold switches level to slope rolling
+  - {from: ball_rolling_flat, to: ball_rolling_slope, signal: BS, above: bs_threshold, for_steps: 15}
+
+robot:
+  model: ../models/dung_beetle
+  signals:
+    # BS: body inclination, nose-down positive, low-passed BS(t) = 0.05 x + 0.95 BS(t-1) [LINEAGE]
+    BS: {sensor: body_xaxis, transform: pitch_deg, lowpass: 0.05}
+  motors:    # output -1..1 -> joint angle range (deg); ranges = the model's joint limits
+    FL_BC: {actuator: FL_BC, range_deg: [-20, 70]}
+    FL_CF: {actuator: FL_CF, range_deg: [-20, 110]}
+    FL_FT: {actuator: FL_FT, range_deg: [0, 150]}
+    ML_BC: {actuator: ML_BC, range_deg: [-130, 45]}
+    ML_CF: {actuator: ML_CF, range_deg: [-20, 120]}
+    ML_FT: {actuator: ML_FT, range_deg: [0, 150]}
+    HL_BC: {actuator: HL_BC, range_deg: [-150, 20]}
+    HL_CF: {actuator: HL_CF, range_deg: [-20, 120]}
+    HL_FT: {actuator: HL_FT, range_deg: [0, 150]}
+    FR_BC: {actuator: FR_BC, range_deg: [-20, 70]}
+    FR_CF: {actuator: FR_CF, range_deg: [-20, 110]}
+    FR_FT: {actuator: FR_FT, range_deg: [0, 150]}
+    MR_BC: {actuator: MR_BC, range_deg: [-130, 45]}
+    MR_CF: {actuator: MR_CF, range_deg: [-20, 120]}
+    MR_FT: {actuator: MR_FT, range_deg: [0, 150]}
+    HR_BC: {actuator: HR_BC, range_deg: [-150, 20]}
+    HR_CF: {actuator: HR_CF, range_deg: [-20, 120]}
+    HR_FT: {actuator: HR_FT, range_deg: [0, 150]}
+
+tunable:   # what netspec tune may change, and within which bounds
+  g_walk_BC_front: {min: -1.0, max: 1.0}
+  g_walk_BC_middle: {min: -1.0, max: 1.0}
+  g_walk_BC_hind: {min: -1.0, max: 1.0}
+  g_walk_CF_front: {min: -1.0, max: 1.0}
+  g_walk_CF_middle: {min: -1.0, max: 1.0}
+  g_walk_CF_hind: {min: -1.0, max: 1.0}
+  g_roll_BC_front: {min: -1.0, max: 1.0}
+  g_roll_BC_middle: {min: -1.0, max: 1.0}
+  g_roll_BC_hind: {min: -1.0, max: 1.0}
+  g_roll_CF_front: {min: -1.0, max: 1.0}
+  g_roll_CF_middle: {min: -1.0, max: 1.0}
+  g_roll_CF_hind: {min: -1.0, max: 1.0}
+  g_slope_BC_front: {min: -1.0, max: 1.0}
+  g_slope_BC_middle: {min: -1.0, max: 1.0}
+  g_slope_BC_hind: {min: -1.0, max: 1.0}
+  g_slope_CF_front: {min: -1.0, max: 1.0}
+  g_slope_CF_middle: {min: -1.0, max: 1.0}
+  g_slope_CF_hind: {min: -1.0, max: 1.0}
+  b_walk_BC_front: {min: -1.0, max: 1.0}
+  b_walk_BC_middle: {min: -1.0, max: 1.0}
+  b_walk_BC_hind: {min: -1.0, max: 1.0}
+  b_walk_CF_front: {min: -1.0, max: 1.0}
+  b_walk_CF_middle: {min: -1.0, max: 1.0}
+  b_walk_CF_hind: {min: -1.0, max: 1.0}
+  b_walk_FT_front: {min: -1.0, max: 1.0}
+  b_walk_FT_middle: {min: -1.0, max: 1.0}
+  b_walk_FT_hind: {min: -1.0, max: 1.0}
+  b_roll_BC_front: {min: -1.0, max: 1.0}
+  b_roll_BC_middle: {min: -1.0, max: 1.0}
+  b_roll_BC_hind: {min: -1.0, max: 1.0}
+  b_roll_CF_front: {min: -1.0, max: 1.0}
+  b_roll_CF_middle: {min: -1.0, max: 1.0}
+  b_roll_CF_hind: {min: -1.0, max: 1.0}
+  b_roll_FT_front: {min: -1.0, max: 1.0}
+  b_roll_FT_middle: {min: -1.0, max: 1.0}
+  b_roll_FT_hind: {min: -1.0, max: 1.0}
+  bs_threshold: {min: 0.5, max: 10.0}
