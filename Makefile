@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: run test bench clean
+.PHONY: run test bench trials clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -13,16 +13,22 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install -q -e '.[dev]'
 	touch $(STAMP)
 
-# The main job: the shipped dung beetle network, forward walking (network only until the robot lands).
+# The main job: the shipped dung beetle robot walking forward on flat ground in MuJoCo (120 s),
+# with metrics, time series, plots and a video.
 run: $(STAMP)
-	$(BIN)/netspec simulate networks/dung_beetle.yaml --behaviour forward_walking --steps 300 --out out/simulate --plot
-	@echo "traces and plot written to out/simulate/"
+	rm -rf out/run out/run.partial
+	MUJOCO_GL=egl $(BIN)/netspec run --out out/run --video out/run/../run.mp4
+
+# Every trial of the experiments page (seeds 0-9, all behaviours, slopes 0-25 deg): ~5 min.
+trials: $(STAMP)
+	MUJOCO_GL=egl $(BIN)/python tools/trials.py --out out/trials
 
 test: $(STAMP)
 	MUJOCO_GL=egl $(BIN)/python -m pytest -q
 
 bench: $(STAMP)
 	$(BIN)/python tools/bench_engine.py
+	$(BIN)/python tools/bench_sim.py
 
 clean:
 	rm -rf $(VENV) out

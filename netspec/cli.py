@@ -89,7 +89,49 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("b", metavar="B")
     p.add_argument("-o", "--output", metavar="OUT", help="also draw B with the changes marked")
     p.add_argument("--expand", action="store_true", help="draw the neurons inside modules")
+
+    p = sub.add_parser("run", help="closed loop in MuJoCo: metrics, time series, plots, video")
+    p.add_argument("file", nargs="?", default=DEFAULT_NETWORK, metavar="FILE",
+                   help=f"network file (default {DEFAULT_NETWORK})")
+    p.add_argument("--behaviour", metavar="B", help="default: the network's default_behaviour")
+    p.add_argument("--scene", default="flat", metavar="S",
+                   help="flat, slope, ball_flat or ball_slope (default flat)")
+    p.add_argument("--slope-deg", type=float, default=15.0, metavar="D",
+                   help="ramp angle for the slope scenes, 0-30 (default 15)")
+    p.add_argument("--duration", type=float, default=120.0, metavar="SECONDS")
+    p.add_argument("--seed", type=int, default=0, metavar="K",
+                   help="0 = nominal start; K > 0 perturbs the start (see docs/running.md)")
+    p.add_argument("--out", metavar="DIR", help="a fresh directory (default runs/<time>-...)")
+    p.add_argument("--video", metavar="OUT.mp4", help="also render a video (offscreen)")
+    p.add_argument("--viewer", action="store_true", help="watch in MuJoCo's viewer (needs a "
+                   "display)")
+    p.add_argument("--param", dest="params", action="append", type=_assignment, default=[],
+                   metavar="NAME=VALUE", help="override a network parameter")
+    p.add_argument("--overlay", metavar="FILE", help="parameter overlay written by netspec tune")
+
+    p = sub.add_parser("tune", help="CMA-ES over the network's tunable parameters; writes an "
+                       "overlay")
+    p.add_argument("file", metavar="FILE")
+    p.add_argument("--behaviour", required=True, metavar="B")
+    p.add_argument("--scene", default="flat", metavar="S")
+    p.add_argument("--slope-deg", type=float, default=15.0, metavar="D")
+    p.add_argument("--duration", type=float, default=60.0, metavar="SECONDS")
+    p.add_argument("--seeds", default="0,1", metavar="K,K,...", help="seeds scored per candidate")
+    p.add_argument("--params", metavar="NAME,...", help="a subset of the tunable parameters")
+    p.add_argument("--objective", choices=("distance", "ball"), default=None,
+                   help="default: ball for ball scenes, distance otherwise")
+    p.add_argument("--aggregate", choices=("min", "mean"), default="min")
+    p.add_argument("--generations", type=_positive_int, default=10, metavar="G")
+    p.add_argument("--popsize", type=_positive_int, default=8, metavar="P")
+    p.add_argument("--sigma", type=float, default=0.1, help="initial step, in units of each "
+                   "parameter's range")
+    p.add_argument("--workers", type=_positive_int, default=2, metavar="N")
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--resume", action="store_true", help="continue the search saved in DIR")
     return parser
+
+
+DEFAULT_NETWORK = "networks/dung_beetle.yaml"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -97,7 +139,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         commands = {"check": cmd_check, "info": cmd_info, "simulate": cmd_simulate,
                     "render": cmd_render, "lint": cmd_lint, "schema": cmd_schema,
-                    "diff": cmd_diff}
+                    "diff": cmd_diff, "run": cmd_run, "tune": cmd_tune}
         return commands[args.command](args)
     except NetspecError as exc:
         _print_diagnostics(exc.diagnostics)
@@ -283,6 +325,35 @@ def cmd_diff(args) -> int:
                                 extra_edges=removed)
         render(network_dot(b.resolved, options), args.output)
         print(f"wrote {args.output}")
+    return 0
+
+
+def cmd_run(args) -> int:
+    from .runio import run_command
+    return run_command(args, _load)
+
+
+def cmd_tune(args) -> int:
+    from .sim import RunConfig, check_config
+    from .tune import TuneJob, plan, run_tune
+    loaded = _load(args.file)
+    names, lo, hi = plan(loaded, [n.strip() for n in args.params.split(",")]
+                         if args.params else None)
+    try:
+        seeds = tuple(int(k) for k in args.seeds.split(","))
+    except ValueError:
+        raise NetspecError([Diagnostic("bad-value", f"--seeds {args.seeds!r}: expected "
+                                       "comma-separated whole numbers", None)]) from None
+    check_config(loaded, RunConfig(behaviour=args.behaviour, scene=args.scene,
+                                   slope_deg=args.slope_deg, duration_s=args.duration))
+    objective = args.objective or ("ball" if args.scene.startswith("ball") else "distance")
+    job = TuneJob(str(args.file), tuple(names), tuple(lo), tuple(hi), args.behaviour,
+                  args.scene, args.slope_deg, args.duration, seeds, objective, args.aggregate)
+    values = {p.name: p.value for p in loaded.resolved.parameters}
+    result = run_tune(job, [values[n] for n in names], Path(args.out), args.generations,
+                      args.popsize, args.sigma, args.workers, args.resume)
+    print(f"best score {result['score']:.4f} after {result['generations']} generations; "
+          f"overlay: {Path(args.out) / 'overlay.yaml'}")
     return 0
 
 

@@ -79,6 +79,19 @@ def lint(loaded: Loaded) -> list[Diagnostic]:
         used |= expr.free_params(s.weight.ir)
     for p in net.parameters:
         used |= expr.free_params(p.definition)
+    raw_values = []  # numbers used outside the neurons: switch thresholds, binding ranges
+    spec = loaded.spec
+    for sw in getattr(spec, "switches", []):
+        raw_values += [sw.above, sw.below]
+    robot = getattr(spec, "robot", None)
+    if robot is not None:
+        raw_values += [v for m in robot.motors.values() for v in m.range_deg]
+        raw_values += [s.lowpass for s in robot.signals.values()]
+    for inst in spec.instances:
+        raw_values += list(inst.parameters.values())
+    for raw in raw_values:
+        if isinstance(raw, str):
+            used |= expr.free_params(expr.parse(raw))
     for p in net.parameters:
         if p.name not in used:
             warn("unused-parameter", f"parameter {p.name!r} is not used", p.span)

@@ -23,6 +23,7 @@ Everything else is deterministic: the same seed gives bit-identical results.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -73,6 +74,9 @@ class RunResult:
     switches: list[dict] = field(default_factory=list)
     joint_names: tuple[str, ...] = ()
     scene: object = None
+    loop_wall_s: float = 0.0          # wall time of step 5 alone (for tools/bench_sim.py)
+    start_state: np.ndarray | None = None   # full physics state at t = 0 of step 5
+    substeps: tuple[int, ...] = ()
 
 
 def check_config(loaded: Loaded, cfg: RunConfig) -> None:
@@ -83,7 +87,11 @@ def check_config(loaded: Loaded, cfg: RunConfig) -> None:
         problems.append(Diagnostic("no-robot", f"{loaded.path} has no 'robot:' binding, so it "
                                    "cannot drive a MuJoCo model", None,
                                    hint="add robot: {model, motors} (docs/format.md)"))
-    if cfg.behaviour not in net.behaviours:
+    if not cfg.behaviour:
+        problems.append(Diagnostic("unknown-behaviour", "--behaviour: the network declares no "
+                                   "default_behaviour; name one", None,
+                                   hint=did_you_mean("", net.behaviours)))
+    elif cfg.behaviour not in net.behaviours:
         problems.append(Diagnostic("unknown-behaviour", f"--behaviour: network {net.name!r} has "
                                    f"no behaviour {cfg.behaviour!r}", None,
                                    hint=did_you_mean(cfg.behaviour, net.behaviours)))
@@ -198,25 +206,35 @@ def simulate_robot(loaded: Loaded, cfg: RunConfig) -> RunResult:
     beh_col = sig_off + len(signal_names)
     ang0 = beh_col + 1
     nj = len(binding.joint_names)
-    qadr = binding.qpos_adr
+    g0 = ang0 + 2 * nj
+    # two gathers per row: everything from qpos, everything from sensordata
+    q_src = list(range(root, root + 7)) + list(binding.qpos_adr)
+    q_dst = list(range(1, 8)) + list(range(ang0, ang0 + nj))
+    s_src, s_dst = list(ground_adr), list(range(g0, g0 + 6))
+    if ball_q is not None:
+        q_src += list(range(ball_q, ball_q + 3))
+        q_dst += list(range(g0 + 13, g0 + 16))
+        s_src += list(ball_adr) + [body_ball_adr]
+        s_dst += list(range(g0 + 6, g0 + 13))
+    q_src, q_dst, s_src, s_dst = (np.array(v, dtype=np.intp) for v in (q_src, q_dst, s_src,
+                                                                          s_dst))
+    cmd_cols = slice(ang0 + nj, ang0 + 2 * nj)
+    qpos = data.qpos
 
     def record(k: int, cmd: np.ndarray) -> None:
         row = series[k]
         row[0] = data.time - t_sim0
-        row[1:8] = data.qpos[root:root + 7]
+        row[q_dst] = qpos[q_src]
+        row[s_dst] = sd[s_src]
+        row[cmd_cols] = cmd
         for i, v in enumerate(filtered):
             row[sig_off + i] = v if v is not None else np.nan
         row[beh_col] = behaviours.index(current)
-        row[ang0:ang0 + nj] = data.qpos[qadr]
-        row[ang0 + nj:ang0 + 2 * nj] = cmd
-        g0 = ang0 + 2 * nj
-        row[g0:g0 + 6] = sd[ground_adr]
-        if ball_q is not None:
-            row[g0 + 6:g0 + 12] = sd[ball_adr]
-            row[g0 + 12] = sd[body_ball_adr]
-            row[g0 + 13:g0 + 16] = data.qpos[ball_q:ball_q + 3]
 
     record(0, data.ctrl.copy())
+    start_state = np.empty(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
+    mujoco.mj_getState(model, data, start_state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    loop_started = time.perf_counter()
     for k in range(ticks):
         # sensors -> signals -> switching rules
         for i, slot in enumerate(binding.signals):
@@ -268,8 +286,11 @@ def simulate_robot(loaded: Loaded, cfg: RunConfig) -> RunResult:
         record(k + 1, cmd)
         if cfg.progress is not None and (k % 150 == 0 or k == ticks - 1):
             cfg.progress((k + 1) / ticks)
+    loop_wall = time.perf_counter() - loop_started
     metrics = _metrics(cfg, scene, series, columns, switches, direction, yaw0, rate)
-    return RunResult(metrics, columns, series, switches, binding.joint_names, scene)
+    substeps = tuple(substep_edges[k + 1] - substep_edges[k] for k in range(ticks))
+    return RunResult(metrics, columns, series, switches, binding.joint_names, scene, loop_wall,
+                     start_state, substeps)
 
 
 def _place_ball(model, data, ball_q: int, lateral: float) -> None:
@@ -295,16 +316,18 @@ def _place_ball(model, data, ball_q: int, lateral: float) -> None:
 
 
 def _check_state(model, data, t: float) -> None:
+    """Stop on any MuJoCo warning, or a velocity that is NaN, infinite or above 1000."""
     import mujoco
     counts = data.warning.number
     if counts.any():
         names = [mujoco.mjtWarning(i).name for i in np.nonzero(counts)[0]]
         raise SimulationError(t, f"MuJoCo warning {', '.join(names)}: the simulation became "
                               "unstable")
-    if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
-        raise SimulationError(t, "non-finite state (NaN or inf)")
-    if np.abs(data.qvel).max() > 1e3:
-        raise SimulationError(t, "the state is diverging (a velocity above 1000)")
+    fastest = np.abs(data.qvel).max()
+    if not fastest < 1e3:  # also catches NaN
+        what = "non-finite state (NaN or inf)" if not np.isfinite(fastest) else \
+            "the state is diverging (a velocity above 1000)"
+        raise SimulationError(t, what)
 
 
 def _metrics(cfg, scene, series, columns, switches, direction, yaw0, rate) -> dict:

@@ -11,7 +11,8 @@ from netspec.resolve import PRIMITIVE_TYPES
 
 PKG = Path(__file__).resolve().parent.parent / "netspec"
 ORDER = ["diagnostics", "source", "expr", "spec", "resolve", "graph", "compile", "engine",
-         "outputs", "plots", "load", "render", "lint", "diff", "cli"]
+         "outputs", "plots", "load", "render", "lint", "diff", "scenes", "adapter", "sim",
+         "runplots", "runio", "tune", "cli"]
 FORBIDDEN = {
     "spec": {"numpy", "networkx"},
     "resolve": {"numpy", "networkx"},

@@ -1,0 +1,150 @@
+"""Plots of a robot run, in the manner of the paper's figures (matplotlib, Agg backend).
+
+  trajectory.png   body (and ball) path seen from above (Fig. 6)
+  joints.png       joint angles of every leg and the gait diagram, stance shaded (Figs. 8-9)
+  inclination.png  body inclination BS with the behaviour switches marked, and the ball's
+                   progress up the ramp (Fig. 10; ball scenes)
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .outputs import atomic_write
+
+LEGS = ("FL", "ML", "HL", "FR", "MR", "HR")
+LEG_NAMES = {"FL": "front left", "ML": "middle left", "HL": "hind left", "FR": "front right",
+             "MR": "middle right", "HR": "hind right"}
+
+
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _save(fig, path: Path) -> Path:
+    plt = _plt()
+    out = atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110), mode="wb")
+    plt.close(fig)
+    return out
+
+
+def plot_run(out_dir: Path, result, title: str) -> list[str]:
+    """Write the run's plots into `out_dir`; returns the file names."""
+    col = {c: i for i, c in enumerate(result.columns)}
+    s = result.series
+    written = [_trajectory(out_dir / "trajectory.png", s, col, result, title),
+               _joints(out_dir / "joints.png", s, col, result, title)]
+    if result.scene.has_ball:
+        written.append(_inclination(out_dir / "inclination.png", s, col, result, title))
+    return [p.name for p in written]
+
+
+def _trajectory(path, s, col, result, title):
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(8, 5))
+    ax.plot(s[:, col["x"]], s[:, col["y"]], lw=1.5, label="body centre")
+    ax.plot(s[0, col["x"]], s[0, col["y"]], "ko", ms=5, label="start")
+    if "ball_x" in col:
+        ax.plot(s[:, col["ball_x"]], s[:, col["ball_y"]], lw=1.5, color="#8c510a", label="ball")
+    scene = result.scene
+    if scene.ramp_foot_x is not None:
+        ax.axvline(scene.ramp_foot_x, color="#777777", ls="--", lw=1,
+                   label=f"ramp foot ({scene.slope_deg:g} deg)")
+        lo, hi = ax.get_xlim()
+        edge = scene.ramp_foot_x
+        ax.axvspan(min(edge, edge + scene.ramp_dir * 10), max(edge, edge + scene.ramp_dir * 10),
+                   color="#dddddd", alpha=0.5)
+        ax.set_xlim(lo, hi)
+    m = result.metrics
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"{title}\ndistance {m['distance_x_m']:+.3f} m, max lateral deviation "
+                 f"{m['lateral_deviation_max_m'] * 100:.1f} cm", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def _joints(path, s, col, result, title):
+    plt = _plt()
+    t = s[:, col["t"]]
+    start = t[-1] * 0.3
+    window = (t >= start) & (t <= start + 20.0)
+    fig, axes = plt.subplots(4, 1, figsize=(11, 10), sharex=True,
+                             gridspec_kw={"height_ratios": [1, 1, 1, 1.1]})
+    for ax, joint in zip(axes[:3], ("BC", "CF", "FT")):
+        for leg in LEGS:
+            name = f"angle_{leg}_{joint}"
+            if name in col:
+                ax.plot(t[window], np.degrees(s[window, col[name]]), lw=1.2, label=leg)
+        ax.set_ylabel(f"{joint} (deg)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=6, loc="upper right")
+    gait = axes[3]
+    for row, leg in enumerate(LEGS):
+        ground = s[window, col[f"ground_{leg}"]] > 0
+        _bars(gait, t[window], ground, row, "#555555")
+        if f"ball_{leg}" in col:
+            on_ball = s[window, col[f"ball_{leg}"]] > 0
+            _bars(gait, t[window], on_ball, row, "#bf812d", height=0.35)
+    gait.set_yticks(range(len(LEGS)))
+    gait.set_yticklabels([f"{leg} ({LEG_NAMES[leg]})" for leg in LEGS], fontsize=8)
+    gait.set_ylim(len(LEGS) - 0.5, -0.5)
+    gait.set_xlabel("time (s)")
+    gait.set_title("gait: grey = foot on the ground (stance)" +
+                   (", brown = leg on the ball" if "ball_FL" in col else ""), fontsize=9)
+    fig.suptitle(f"{title}: joint angles and gait", fontsize=11)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def _bars(ax, t, mask, row, colour, height=0.8):
+    if not mask.any():
+        return
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
+    dt = t[1] - t[0] if len(t) > 1 else 0.0
+    spans = [(t[a], (t[min(b, len(t) - 1)] - t[a]) + dt) for a, b in zip(edges[::2], edges[1::2])]
+    ax.broken_barh(spans, (row - height / 2, height), facecolors=colour)
+
+
+def _inclination(path, s, col, result, title):
+    plt = _plt()
+    t = s[:, col["t"]]
+    fig, ax = plt.subplots(figsize=(10, 4.5))
+    pitch = np.array([_pitch(q) for q in s[:, col["qw"]:col["qz"] + 1]])
+    ax.plot(t, pitch, color="#bbbbbb", lw=0.8, label="body pitch (deg)")
+    bs = [c for c in col if c.startswith("signal_")]
+    for name in bs:
+        ax.plot(t, s[:, col[name]], lw=1.6, label=f"{name[7:]} (low-passed, deg)")
+    for sw in result.switches:
+        ax.axvline(sw["time_s"], color="#d73027", ls="--", lw=1.2)
+        ax.text(sw["time_s"], ax.get_ylim()[1], f" {sw['from']} -> {sw['to']}", fontsize=8,
+                color="#d73027", va="top")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("inclination (deg, nose down +)")
+    ax.grid(alpha=0.3)
+    if result.scene.ramp_foot_x is not None:
+        from .scenes import uphill_distance
+        up = [uphill_distance(result.scene, b) for b in
+              s[:, [col["ball_x"], col["ball_y"], col["ball_z"]]]]
+        ax2 = ax.twinx()
+        ax2.plot(t, up, color="#8c510a", lw=1.4, label="ball up the ramp (m)")
+        ax2.set_ylabel("ball up the ramp (m)")
+        ax2.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title(f"{title}: body inclination and behaviour switches", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def _pitch(q) -> float:
+    w, x, y, z = q
+    return math.degrees(math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x)))))
