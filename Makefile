@@ -16,12 +16,12 @@ $(STAMP): pyproject.toml
 # The main job: the shipped dung beetle robot walking forward on flat ground in MuJoCo (120 s),
 # with metrics, time series, plots and a video.
 run: $(STAMP)
-	rm -rf out/run out/run.partial
-	MUJOCO_GL=egl $(BIN)/netspec run --out out/run --video out/run/../run.mp4
+	rm -rf out/run out/run.partial out/run.mp4
+	MUJOCO_GL=egl $(BIN)/netspec run --out out/run --video out/run.mp4
 
 # Every trial of the experiments page (seeds 0-9, all behaviours, slopes 0-25 deg): ~5 min.
 trials: $(STAMP)
-	MUJOCO_GL=egl $(BIN)/python tools/trials.py --out out/trials
+	MUJOCO_GL=egl $(BIN)/python tools/trials.py
 
 test: $(STAMP)
 	MUJOCO_GL=egl $(BIN)/python -m pytest -q

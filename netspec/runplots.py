@@ -56,11 +56,12 @@ def _trajectory(path, s, col, result, title):
     if scene.ramp_foot_x is not None:
         ax.axvline(scene.ramp_foot_x, color="#777777", ls="--", lw=1,
                    label=f"ramp foot ({scene.slope_deg:g} deg)")
-        lo, hi = ax.get_xlim()
+        xs = s[:, col["x"]] if "ball_x" not in col else np.concatenate(
+            [s[:, col["x"]], s[:, col["ball_x"]]])
         edge = scene.ramp_foot_x
-        ax.axvspan(min(edge, edge + scene.ramp_dir * 10), max(edge, edge + scene.ramp_dir * 10),
-                   color="#dddddd", alpha=0.5)
-        ax.set_xlim(lo, hi)
+        far = xs.max() + 0.05 if scene.ramp_dir > 0 else xs.min() - 0.05
+        if (far - edge) * scene.ramp_dir > 0:  # shade the part of the path that is on the ramp
+            ax.axvspan(min(edge, far), max(edge, far), color="#dddddd", alpha=0.5)
     m = result.metrics
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")

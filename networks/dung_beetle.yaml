@@ -37,7 +37,9 @@ parameters:
   w_FT_front: 0.0
   w_FT_middle: 0.0
   w_FT_hind: 0.0
-  bs_threshold: 2.0   # deg [STAND-IN]: level-ground rolling baseline (~ -1) + 3 (feasibility-slope.md)
+  # deg [STAND-IN]: the rolling posture rides ~4 deg nose-up on level ground (BS ~ -4.4), so
+  # the switch fires ~3 deg above that baseline (feasibility-slope.md)
+  bs_threshold: -1.5
   # joint biases per behaviour, as normalised motor values in [-1, 1] [STAND-IN]:
   # beta = 2 (angle - min) / (max - min) - 1 for the joint's binding range.
   # walking (I1, I2): feasibility-walking.md's level posture, BC 25/0/-25, CF 15/30/45 and FT
@@ -51,17 +53,18 @@ parameters:
   b_walk_FT_front: 0.4
   b_walk_FT_middle: 0.6
   b_walk_FT_hind: 0.8
-  # ball rolling (I3, I4): feasibility-slope.md's posture: front and middle legs walk,
-  # hind legs held straight back as a fork (BC -90, CF 30, FT 90 deg) pushing the ball
-  b_roll_BC_front: 0
-  b_roll_BC_middle: 0.486
+  # ball rolling (I3, I4): feasibility-slope.md's tuned posture (its Result 4): front and
+  # middle legs walk backward, the hind legs are held straight back as a fork pushing the
+  # ball (front BC/CF/FT 26.7/17.1/88.0, middle -6.2/41.7/116.1, hind -90/46.9/101.4 deg)
+  b_roll_BC_front: 0.038
+  b_roll_BC_middle: 0.415
   b_roll_BC_hind: -0.294
-  b_roll_CF_front: -0.462
-  b_roll_CF_middle: -0.286
-  b_roll_CF_hind: -0.286
-  b_roll_FT_front: 0.4
-  b_roll_FT_middle: 0.6
-  b_roll_FT_hind: 0.2
+  b_roll_CF_front: -0.429
+  b_roll_CF_middle: -0.119
+  b_roll_CF_hind: -0.044
+  b_roll_FT_front: 0.173
+  b_roll_FT_middle: 0.548
+  b_roll_FT_hind: 0.352
   # hidden-neuron gains per behaviour [STAND-IN], one per leg pair and joint group; the VRN
   # turns a gain H into a swing of v(H) * half the joint range (v(1) = 0.60, v(0.5) = 0.41).
   # walking: forward; backward walking negates the BC gains only [PAPER: BC reverses]
@@ -72,18 +75,18 @@ parameters:
   g_walk_CF_middle: 0.475
   g_walk_CF_hind: 0.475
   # ball rolling, level ground: front and middle legs walk backward, hind legs still
-  g_roll_BC_front: -0.8
+  g_roll_BC_front: -0.72
   g_roll_BC_middle: -0.8
   g_roll_BC_hind: 0.0
-  g_roll_CF_front: 0.5
-  g_roll_CF_middle: 0.5
+  g_roll_CF_front: 0.45
+  g_roll_CF_middle: 0.38
   g_roll_CF_hind: 0.0
   # ball rolling, slope: a slower middle stroke keeps the ball at the ramp foot
-  g_slope_BC_front: -0.8
-  g_slope_BC_middle: -0.5
+  g_slope_BC_front: -0.72
+  g_slope_BC_middle: -0.58
   g_slope_BC_hind: 0.0
-  g_slope_CF_front: 0.5
-  g_slope_CF_middle: 0.5
+  g_slope_CF_front: 0.45
+  g_slope_CF_middle: 0.38
   g_slope_CF_hind: 0.0
 
 neurons:
@@ -372,4 +375,4 @@ tunable:   # what netspec tune may change, and within which bounds
   b_roll_FT_front: {min: -1.0, max: 1.0}
   b_roll_FT_middle: {min: -1.0, max: 1.0}
   b_roll_FT_hind: {min: -1.0, max: 1.0}
-  bs_threshold: {min: 0.5, max: 10.0}
+  bs_threshold: {min: -5.0, max: 10.0}

@@ -1,6 +1,7 @@
 """Regenerate the figures the README shows (nothing imports this).
 
-  python tools/make_figures.py          # rewrite docs/images/*
+  python tools/make_figures.py          # rewrite docs/images/* (runs the robot: ~30 s)
+  python tools/make_figures.py --no-runs  # only the diagrams and the network plot
   python tools/make_figures.py --check  # exit 1 if the committed diagram source is stale
 """
 
@@ -48,8 +49,35 @@ def main() -> int:
     subprocess.run([sys.executable, "-m", "netspec.cli", "render", str(NETWORK), "-o",
                     str(IMAGES / "dung_beetle_ball_rolling_slope.svg"), "--behaviour",
                     "ball_rolling_slope"], check=True)
+    if "--no-runs" not in sys.argv:
+        robot_figures()
     print(f"wrote {', '.join(p.name for p in sorted(IMAGES.iterdir()))}")
     return 0
+
+
+RUNS = [  # (name, netspec run arguments, plots to keep)
+    ("forward_walking", ["--behaviour", "forward_walking", "--duration", "120"],
+     ["joints", "trajectory"]),
+    ("backward_walking", ["--behaviour", "backward_walking", "--duration", "120"], ["joints"]),
+    ("ball_flat", ["--behaviour", "ball_rolling_flat", "--scene", "ball_flat", "--duration",
+                   "180"], ["trajectory", "joints"]),
+    ("ball_slope_15", ["--behaviour", "ball_rolling_flat", "--scene", "ball_slope",
+                       "--slope-deg", "15", "--duration", "180"], ["inclination", "joints"]),
+    ("ball_slope_25", ["--behaviour", "ball_rolling_flat", "--scene", "ball_slope",
+                       "--slope-deg", "25", "--duration", "180"], ["inclination"]),
+]
+
+
+def robot_figures() -> None:
+    """Seed-0 runs whose plots the README and docs/experiments.md show."""
+    for name, run_args, keep in RUNS:
+        with tempfile.TemporaryDirectory() as tmp:
+            out = Path(tmp) / "run"
+            subprocess.run([sys.executable, "-m", "netspec.cli", "run", str(NETWORK), "--out",
+                            str(out), *run_args], check=True)
+            for plot in keep:
+                (IMAGES / f"run_{name}_{plot}.png").write_bytes((out / f"{plot}.png")
+                                                                .read_bytes())
 
 
 if __name__ == "__main__":
