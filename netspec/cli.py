@@ -166,15 +166,21 @@ def _load(path: str, params=None):
     return load(path, params)
 
 
-def cmd_check(args) -> int:
-    failed = 0
-    for file in args.files:
+def _load_each(files, failed: list):
+    """Yield (file, loaded) for each file that loads; print the diagnostics of the others."""
+    for file in files:
         try:
             loaded = _load(file)
         except NetspecError as exc:
             _print_diagnostics(exc.diagnostics)
-            failed += 1
+            failed.append(file)
             continue
+        yield file, loaded
+
+
+def cmd_check(args) -> int:
+    failed: list = []
+    for file, loaded in _load_each(args.files, failed):
         net = loaded.resolved
         kind = "module" if net.is_module else "network"
         print(f"{file}: ok ({kind} {net.name}: {len(net.neurons)} neurons, "
@@ -201,6 +207,14 @@ def cmd_info(args) -> int:
     default = info["default_behaviour"]
     behs = [b + (" (default)" if b == default else "") for b in info["behaviours"]]
     print(f"  behaviours: {', '.join(behs) or 'none'}")
+    robot = loaded.resolved.robot
+    if robot is not None:
+        print(f"  robot:      {robot.model_dir} ({len(robot.motors)} motors, signals: "
+              f"{', '.join(s.name for s in robot.signals) or 'none'})")
+    for sw in loaded.resolved.switches:
+        cond = f"> {sw.above:g}" if sw.above is not None else f"< {sw.below:g}"
+        print(f"  switch:     {sw.source} -> {sw.target} when {sw.signal} {cond} for "
+              f"{sw.for_steps} steps")
     return 0
 
 
@@ -288,14 +302,8 @@ def cmd_render(args) -> int:
 def cmd_lint(args) -> int:
     """Warnings never fail: exit 0 unless a file is invalid (then 1, as `check`)."""
     from .lint import lint
-    failed = 0
-    for file in args.files:
-        try:
-            loaded = _load(file)
-        except NetspecError as exc:
-            _print_diagnostics(exc.diagnostics)
-            failed += 1
-            continue
+    failed: list = []
+    for file, loaded in _load_each(args.files, failed):
         found = lint(loaded)
         _print_diagnostics(found)
         warnings = sum(1 for d in found if d.severity == "warning")

@@ -90,6 +90,13 @@ def summary(net: ResolvedNetwork, ng: NetworkGraph) -> dict:
         "motors": [n.name for n in net.neurons if n.role == "motor"],
         "behaviours": list(net.behaviours),
         "default_behaviour": net.default_behaviour,
+        "robot": None if net.robot is None else {
+            "model": net.robot.model_dir, "motors": {m.neuron: m.actuator
+                                                     for m in net.robot.motors},
+            "signals": [s.name for s in net.robot.signals]},
+        "switches": [{"from": s.source, "to": s.target, "signal": s.signal, "above": s.above,
+                      "below": s.below, "for_steps": s.for_steps} for s in net.switches],
+        "tunable": {t.name: [t.lo, t.hi] for t in net.tunable},
         "max_instance_depth": max((nx.shortest_path_length(ng.hierarchy, "", i.path)
                                    for i in net.instances), default=0),
     }

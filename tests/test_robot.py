@@ -262,3 +262,12 @@ def test_tune_writes_an_overlay_and_resumes(tmp_path, capsys):
     value = float(overlay.split("g_walk_BC_front:")[1].split()[0])
     assert used == pytest.approx(value)
     shutil.rmtree(out)
+
+
+def test_viewer_without_a_display_is_refused(tmp_path, capsys, monkeypatch):
+    """The passive viewer would end the process with no display: refuse it first."""
+    monkeypatch.delenv("DISPLAY", raising=False)
+    assert main(["run", str(NET), "--viewer", "--duration", "1", "--out",
+                 str(tmp_path / "v")]) == 1
+    err = capsys.readouterr().err
+    assert "error[no-display]" in err and "--video" in err
