@@ -209,6 +209,9 @@ class Engine:
                                           "network with zero-delay synapses")
             self._has = (t1 > t0, c1 > c0, c > 0)
             self._saw_rows = (s0, s1)
+            deferred = {int(i) for level in net.levels for i in level}
+            self._saw_now = [k for k in range(c) if s0 + k not in deferred]
+            self._group_at = [g for g, (a, b) in net.groups.items() for _ in range(a, b)]
         else:
             # one clip call covers the ramps and the clipped linear group that follows them
             ones = np.ones((c,) + lo.shape[1:])
@@ -327,8 +330,7 @@ class Engine:
     def _make_fast_step(self):
         """The single-instance step as a closure over prebound arrays: the hot path.
 
-        Per step: one matrix-vector product, one tanh, one clip, a 4-element threshold check;
-        groups a network lacks are left out of the closure rather than tested every step.
+        Per step: one matrix-vector product, one tanh, one clip, a 4-element threshold check.
         """
         W, lo, hi, thr = self._W, self._lo, self._hi, self._thr_list
         used, out_slice = self._used, self._out
@@ -342,35 +344,21 @@ class Engine:
         restart = self._restart_ramps
         engine = self
 
-        if has_t and has_c and has_s:  # the shape of the paper's controller
-            def step() -> np.ndarray:
-                cur = engine._cur
-                src, dst, vt, vc, vp, out = frames[cur]
-                dot(W, src, dst)
+        def step() -> np.ndarray:
+            cur = engine._cur
+            src, dst, vt, vc, vp, out = frames[cur]
+            dot(W, src, dst)
+            if has_t:
                 tanh(vt, vt)
+            if has_c:
                 clip(vc, lo, hi, vc)
+            if has_s:
                 p = vp.tolist()
                 if any(map(ne, map(ge, p, thr), engine._up)):
                     restart(p, dst)
-                engine._cur = 1 - cur
-                engine.t += 1
-                return out
-        else:
-            def step() -> np.ndarray:
-                cur = engine._cur
-                src, dst, vt, vc, vp, out = frames[cur]
-                dot(W, src, dst)
-                if has_t:
-                    tanh(vt, vt)
-                if has_c:
-                    clip(vc, lo, hi, vc)
-                if has_s:
-                    p = vp.tolist()
-                    if any(map(ne, map(ge, p, thr), engine._up)):
-                        restart(p, dst)
-                engine._cur = 1 - cur
-                engine.t += 1
-                return out
+            engine._cur = 1 - cur
+            engine.t += 1
+            return out
 
         return step
 
@@ -442,15 +430,13 @@ class Engine:
             lo, hi = lo[:, None], hi[:, None]
         _clip(vc, lo, hi, out=vc)
         s0, s1 = self._saw_rows
-        deferred = set(int(i) for level in net.levels for i in level)
-        for k in range(s1 - s0):
-            if s0 + k not in deferred:
-                vs[k] = self._saw.update_channel(k, float(base[s0 + k]))
+        for k in self._saw_now:
+            vs[k] = self._saw.update_channel(k, float(base[s0 + k]))
         c0 = net.groups["linear_clipped"][0]
         for level in net.levels:
             a = base[level] + self._W0[level] @ dst[:n]
             for pos, i in enumerate(level):
-                group = self._group_of(i)
+                group = self._group_at[i]
                 ai = a[pos]
                 if group == "tanh":
                     dst[i] = np.tanh(ai)
@@ -460,12 +446,6 @@ class Engine:
                     dst[i] = np.minimum(np.maximum(ai, lo[i - c0]), hi[i - c0])
                 else:
                     dst[i] = self._saw.update_channel(int(i - s0), float(ai))
-
-    def _group_of(self, i: int) -> str:
-        for g, (a, b) in self.net.groups.items():
-            if a <= i < b:
-                return g
-        raise IndexError(i)
 
     def run(self, steps: int) -> np.ndarray:
         """Run `steps` steps from the current state; returns the trace in declared order.

@@ -506,9 +506,6 @@ def resolve(spec: NetworkSpec | ModuleSpec, node: Node, file: str) -> ResolvedNe
         r.network_params[key] = value
         scope_ir[key] = ("param", key)
         net_params.append(Parameter(key, ir, value, span))
-    if is_module:
-        # a module checked on its own: its parameters are the free knobs
-        pass
     rate = 1.0
     if isinstance(spec, NetworkSpec):
         v = r.value(spec.rate_hz, scope_ir, node, ("rate_hz",), "rate_hz")
