@@ -12,8 +12,8 @@ phase; the lengths of the last complete +1 and -1 phases remembered; output ramp
 began at reset is not complete, so its length is never remembered; until a length is known
 (`initial_*_steps` or a measured phase) the output is the square wave s.
 
-Batched: `Engine(net, batch=B, params={"MI": array_of_B})` steps B copies as one matrix
-product; parameter-dependent entries are evaluated per copy from the compiled expressions
+Batched: `Engine(net, batch=B, params={"MI": array_of_B}, dtype=np.float32)` steps B copies
+as one matrix product (float64 by default, float32 on request: about 2x the throughput); parameter-dependent entries are evaluated per copy from the compiled expressions
 (no recompiling) and applied as per-copy corrections. Same inputs give the same trace, bit for
 bit. This module imports numpy only.
 """
@@ -102,9 +102,15 @@ class Engine:
 
     def __init__(self, net: CompiledNetwork, *, batch: int | None = None,
                  params: Mapping[str, object] | None = None,
-                 inputs: Mapping[str, object] | None = None):
+                 inputs: Mapping[str, object] | None = None, dtype=np.float64):
         self.net = net
         self.batch = batch
+        self.dtype = np.dtype(dtype)
+        if self.dtype not in (np.float64, np.float32):
+            raise ValueError("dtype must be float64 or float32")
+        if self.dtype == np.float32 and (batch is None or net.levels):
+            raise ValueError("float32 is for batched stepping of networks without zero-delay "
+                             "synapses")
         n = net.n
         self._n = n
         params = dict(params or {})
@@ -188,15 +194,16 @@ class Engine:
                 trailing += 1
             used = 1 + n - trailing
         We[one, one] = 1.0
-        We = np.ascontiguousarray(We[:, :used])  # a strided view would make np.dot copy
+        # a strided view would make np.dot copy; float32 halves the bytes a batched step moves
+        We = np.ascontiguousarray(We[:, :used], dtype=self.dtype)
         self._W, self._one, self._rows, self._off = We, one, rows, off
         self._used = used
         self._out = slice(off, off + n)
         self._bias = We[:, one].copy()
-        self._corr = [(rows[i], one if j == n else off + j, delta)
+        self._corr = [(rows[i], one if j == n else off + j, delta.astype(self.dtype))
                       for i, j, delta in corrections]
         shape = (size,) if not batched else (size, self.batch)
-        self._buf = [np.zeros(shape), np.zeros(shape)]
+        self._buf = [np.zeros(shape, self.dtype), np.zeros(shape, self.dtype)]
         self._init = init
         self._thr = thr
         if self._general:
@@ -219,6 +226,8 @@ class Engine:
             self._hi = np.concatenate([ones, hi])
             if batched and self._lo.ndim == 1:
                 self._lo, self._hi = self._lo[:, None], self._hi[:, None]
+            self._lo = self._lo.astype(self.dtype)
+            self._hi = self._hi.astype(self.dtype)
             views = [(b[1 + t0:1 + t1], b[1 + s0:1 + c1], b[1 + n:1 + n + c]) for b in self._buf]
             self._has = (t1 > t0, c1 > s0, c > 0)
             if batched and np.ndim(thr) == 1:
@@ -285,7 +294,7 @@ class Engine:
             self._bstart = np.zeros(shape)
             self._bd_up = np.repeat(np.asarray(rise, float)[:, None], self.batch, axis=1)
             self._bd_down = np.repeat(np.asarray(fall, float)[:, None], self.batch, axis=1)
-            self._bslope = np.zeros(shape)
+            self._bslope = np.zeros(shape, self.dtype)
 
     @property
     def outputs(self) -> np.ndarray:

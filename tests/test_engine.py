@@ -169,3 +169,14 @@ def test_compiled_arrays_are_frozen_and_reproducible(beetle, tmp_path):
     assert list(dumped["names"]) == list(net.names)
     np.testing.assert_array_equal(dumped["W"], net.W)
     assert net.W.shape == (119, 119) and net.n == 118
+
+
+def test_float32_batched_stays_close_to_float64(beetle):
+    net = beetle.compiled
+    inputs = net.behaviours["forward_walking"]
+    f64 = Engine(net, batch=2, inputs=inputs).run(300)
+    f32 = Engine(net, batch=2, inputs=inputs, dtype=np.float32).run(300)
+    assert f32.dtype == np.float64  # traces are float64 either way
+    np.testing.assert_allclose(f32, f64, atol=2e-3)
+    with pytest.raises(ValueError):
+        Engine(net, dtype=np.float32)  # single-instance stepping is float64

@@ -118,16 +118,17 @@ def main() -> None:
     print(f"  step / floor = {s_med / f_med:.2f}   naive / step = {n_med / s_med:.1f}x faster")
 
     print("\nbatched (instance-steps/s; ratio = bare matmul time / engine step time):")
-    for B in (1, 64, 1024, 16384):
-        eng = Engine(net, batch=B, inputs=inputs)
+    for dtype, B in [(np.float64, b) for b in (1, 64, 1024, 16384)] + \
+            [(np.float32, b) for b in (1024, 16384)]:
+        eng = Engine(net, batch=B, inputs=inputs, dtype=dtype)
         We = eng._W  # the engine's own matrix: rows = state, columns = state entries used
-        src = np.ones((We.shape[1], B))
-        dst = np.empty((We.shape[0], B))
+        src = np.ones((We.shape[1], B), dtype)
+        dst = np.empty((We.shape[0], B), dtype)
         inner = max(2, int(20000 / (1 + B / 8)))
         r = 3 if B >= 16384 else reps
         mm = statistics.median(per_step(lambda: np.matmul(We, src, out=dst), inner, r))
         st = statistics.median(per_step(eng.step, inner, r))
-        print(f"  B = {B:5d}: {B / st / 1e6:8.3f} M inst-steps/s   matmul alone "
+        print(f"  {np.dtype(dtype).name} B = {B:5d}: {B / st / 1e6:8.3f} M inst-steps/s   matmul alone "
               f"{B / mm / 1e6:8.3f} M/s   ratio {mm / st:.2f}")
     print(f"\nratio_vs_floor={s_med / f_med:.2f}")
 
