@@ -24,6 +24,7 @@ trials: $(STAMP)
 	MUJOCO_GL=egl $(BIN)/python tools/trials.py
 
 test: $(STAMP)
+	$(BIN)/ruff check netspec tests tools
 	MUJOCO_GL=egl $(BIN)/python -m pytest -q
 
 bench: $(STAMP)

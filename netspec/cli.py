@@ -11,8 +11,8 @@ import csv
 import json
 import math
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 from . import __version__
 from .diagnostics import Diagnostic, NetspecError, did_you_mean, format_diagnostic

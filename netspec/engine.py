@@ -20,10 +20,10 @@ bit. This module imports numpy only.
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
+from operator import ge, ne
 
 import numpy as np
-from operator import ge, ne
 
 from . import expr
 from .compile import CompiledNetwork
@@ -264,7 +264,7 @@ class Engine:
     # state ---------------------------------------------------------------------------------
     def reset(self) -> None:
         """Back to t = 0: outputs = init, sawtooth phases forgotten."""
-        n, c = self._n, self._c
+        c = self._c
         for b in self._buf:
             b[...] = 0.0
             b[self._one] = 1.0

@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import ast
 import math
-from typing import Callable, Mapping, Union
+from collections.abc import Callable, Mapping
+from typing import Union
 
 MAX_LENGTH = 500
 

@@ -7,9 +7,9 @@ with every problem of the first stage that failed (later stages never see broken
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping
 
 from .compile import CompiledNetwork, compile_network
 from .diagnostics import Diagnostic, NetspecError, did_you_mean

@@ -17,15 +17,24 @@ Contract:
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from . import expr
 from .diagnostics import Collector, NetspecError, SourceSpan, did_you_mean
 from .source import Node, load_file
-from .spec import (Instance, LinearNeuron, ModuleDecl, ModuleSpec, NetworkSpec,
-                   ThresholdSawtoothNeuron, VrnNeuron, parse_document)
+from .spec import (
+    Instance,
+    LinearNeuron,
+    ModuleDecl,
+    ModuleSpec,
+    NetworkSpec,
+    ThresholdSawtoothNeuron,
+    VrnNeuron,
+    parse_document,
+)
 
 PRIMITIVE_TYPES = ("tanh", "linear", "threshold_sawtooth")
 

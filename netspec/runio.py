@@ -7,7 +7,6 @@ joints.png, inclination.png (ball scenes), manifest.json, and the video if asked
 
 from __future__ import annotations
 
-import json
 import os
 import shutil
 import sys

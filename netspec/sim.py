@@ -186,7 +186,6 @@ def simulate_robot(loaded: Loaded, cfg: RunConfig) -> RunResult:
     ground_adr = [model.sensor(f"{leg}_ground").adr[0] for leg in LEGS]
     ball_adr = [model.sensor(f"{leg}_ball").adr[0] for leg in LEGS] if scene.has_ball else []
     body_ball_adr = model.sensor("body_ball").adr[0] if scene.has_ball else None
-    body_id = model.body("body").id
     signal_names = [s.name for s in binding.signals]
     columns = (["t", "x", "y", "z", "qw", "qx", "qy", "qz"] + [f"signal_{n}" for n in
                signal_names] + ["behaviour"] + [f"angle_{j}" for j in binding.joint_names]

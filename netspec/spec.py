@@ -18,8 +18,7 @@ import math
 import typing
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, ValidationError,
-                      model_validator)
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
 from pydantic_core import PydanticCustomError
 
 from . import expr
@@ -81,7 +80,7 @@ class LinearNeuron(_NeuronBase):
     clip: tuple[Expr, Expr] | None = Field(None, description="[lo, hi] the output is clipped to")
 
     @model_validator(mode="after")
-    def _clip_order(self) -> "LinearNeuron":
+    def _clip_order(self) -> LinearNeuron:
         if self.clip is not None:
             lo, hi = self.clip
             if isinstance(lo, float) and isinstance(hi, float) and lo > hi:
@@ -152,7 +151,7 @@ class Instance(_Model):
 class _Body(_Model):
     description: str | None = None
     parameters: dict[Ident, Expr] = Field(default_factory=dict)
-    modules: dict[Ident, "ModuleDecl"] = Field(default_factory=dict)
+    modules: dict[Ident, ModuleDecl] = Field(default_factory=dict)
     neurons: list[Neuron] = Field(default_factory=list)
     instances: list[Instance] = Field(default_factory=list)
     synapses: list[Synapse] = Field(default_factory=list)
@@ -166,7 +165,7 @@ class ModuleDecl(_Body):
     outputs: dict[Ident, Ref] = Field(default_factory=dict)
 
     @model_validator(mode="after")
-    def _file_or_inline(self) -> "ModuleDecl":
+    def _file_or_inline(self) -> ModuleDecl:
         inline = (self.parameters or self.modules or self.neurons or self.instances
                   or self.synapses or self.inputs or self.outputs)
         if self.file is not None and inline:
@@ -229,7 +228,7 @@ class Switch(_Model):
     for_steps: int = Field(1, ge=1)
 
     @model_validator(mode="after")
-    def _one_threshold(self) -> "Switch":
+    def _one_threshold(self) -> Switch:
         if (self.above is None) == (self.below is None):
             raise PydanticCustomError("bad-value", "a switch needs exactly one of 'above' or "
                                       "'below'")
@@ -243,7 +242,7 @@ class Tunable(_Model):
     max: float
 
     @model_validator(mode="after")
-    def _order(self) -> "Tunable":
+    def _order(self) -> Tunable:
         if not self.min < self.max:
             raise PydanticCustomError("bad-value", "tunable range needs min < max")
         return self

@@ -11,8 +11,8 @@ import math
 
 class ReferenceStepper:
     def __init__(self, resolved, inputs=None, params=None):
-        from netspec.resolve import parameter_env
         from netspec import expr
+        from netspec.resolve import parameter_env
         env = parameter_env(resolved.parameters, params or {})
         ev = lambda v: expr.evaluate(v.ir, env)  # noqa: E731
         self.neurons = list(resolved.neurons)

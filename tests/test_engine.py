@@ -5,10 +5,10 @@ import pytest
 import yaml
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+from reference import ReferenceStepper
 
 from netspec.engine import Engine
 from netspec.load import load
-from reference import ReferenceStepper
 
 TYPES = ["linear", "linear_clipped", "tanh", "threshold_sawtooth", "vrn"]
 
