@@ -270,15 +270,14 @@ def simulate_robot(loaded: Loaded, cfg: RunConfig) -> RunResult:
         n_sub = substep_edges[k + 1] - substep_edges[k]
         if cfg.frame_callback is None:
             mujoco.mj_step(model, data, nstep=n_sub)
-        else:
+        else:  # stop at every frame time; splitting nstep leaves the physics unchanged
             done = 0
             while done < n_sub:
-                until = max(1, min(n_sub - done, round((frame_next - (data.time - t_sim0))
-                                                       / dt)))
-                if data.time - t_sim0 >= frame_next - 1e-9:
+                now = data.time - t_sim0
+                if now >= frame_next - 1e-9:
                     cfg.frame_callback(model, data)
                     frame_next += 1.0 / cfg.frame_rate
-                    until = max(1, min(n_sub - done, round(1.0 / cfg.frame_rate / dt)))
+                until = min(n_sub - done, max(1, round((frame_next - now) / dt)))
                 mujoco.mj_step(model, data, nstep=until)
                 done += until
         _check_state(model, data, data.time - t_sim0)

@@ -271,3 +271,13 @@ def test_viewer_without_a_display_is_refused(tmp_path, capsys, monkeypatch):
                  str(tmp_path / "v")]) == 1
     err = capsys.readouterr().err
     assert "error[no-display]" in err and "--video" in err
+
+
+def test_video_frames_do_not_change_the_physics(beetle):
+    frames = []
+    cfg = RunConfig("forward_walking", duration_s=2, frame_callback=lambda m, d: frames.append(
+        d.time))
+    with_video = simulate_robot(beetle, cfg)
+    plain = simulate_robot(beetle, RunConfig("forward_walking", duration_s=2))
+    assert with_video.series.tobytes() == plain.series.tobytes()
+    assert len(frames) == 60  # 30 frames per second of closed loop
