@@ -209,7 +209,9 @@ def cmd_info(args) -> int:
     print(f"  behaviours: {', '.join(behs) or 'none'}")
     robot = loaded.resolved.robot
     if robot is not None:
-        print(f"  robot:      {robot.model_dir} ({len(robot.motors)} motors, signals: "
+        import os
+        where = os.path.relpath(robot.model_dir)
+        print(f"  robot:      {where} ({len(robot.motors)} motors, signals: "
               f"{', '.join(s.name for s in robot.signals) or 'none'})")
     for sw in loaded.resolved.switches:
         cond = f"> {sw.above:g}" if sw.above is not None else f"< {sw.below:g}"
