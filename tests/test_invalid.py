@@ -3,7 +3,6 @@
 import re
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -27,18 +26,18 @@ def test_corpus_is_large_enough():
 
 @pytest.mark.parametrize("path", CORPUS, ids=lambda p: p.name)
 def test_broken_file_reports_code_and_position(path, capsys):
-    """exit 1, the expected code at the expected line:col first, a caret, no traceback."""
+    """exit 1, the expected code at the expected line:col first, a caret, no traceback.
+
+    (The alias bomb is refused by a bound on the values expanded, source.MAX_NODES, not by
+    a clock, so a slow machine cannot make this test pass or fail.)"""
     code, line, col = expectation(path)
-    start = time.perf_counter()
     rc = main(["check", str(path)])
-    elapsed = time.perf_counter() - start
     err = capsys.readouterr().err
     assert rc == 1
     assert "Traceback" not in err
     first = err.splitlines()[0]
     assert first.startswith(f"{path}:{line}:{col}: error[{code}]:"), err
     assert "^" in err
-    assert elapsed < 5, "a broken file must be refused quickly (alias bombs included)"
 
 
 def test_all_problems_in_one_pass(tmp_path, capsys):
