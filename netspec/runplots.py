@@ -15,8 +15,7 @@ import numpy as np
 
 from .outputs import atomic_write
 
-LEGS = ("FL", "ML", "HL", "FR", "MR", "HR")
-LEG_NAMES = {"FL": "front left", "ML": "middle left", "HL": "hind left", "FR": "front right",
+LEG_NAMES = {  # labels for the beetle's legs; other robots' legs show their names alone"FL": "front left", "ML": "middle left", "HL": "hind left", "FR": "front right",
              "MR": "middle right", "HR": "hind right"}
 
 
@@ -76,20 +75,26 @@ def _trajectory(path, s, col, result, title):
 
 def _joints(path, s, col, result, title):
     plt = _plt()
+    LEGS = [c[len("ground_"):] for c in col if c.startswith("ground_")]
+    # joints named <leg>_<kind> (FL_BC ...): one panel per kind, one line per leg
+    kinds: dict[str, list[tuple[str, str]]] = {}
+    for c in col:
+        if c.startswith("angle_"):
+            joint = c[len("angle_"):]
+            leg = next((lg for lg in LEGS if joint.startswith(lg + "_")), "")
+            kinds.setdefault(joint[len(leg) + 1:] if leg else joint, []).append((leg or joint, c))
     t = s[:, col["t"]]
     start = t[-1] * 0.3
     window = (t >= start) & (t <= start + 20.0)
-    fig, axes = plt.subplots(4, 1, figsize=(11, 10), sharex=True,
-                             gridspec_kw={"height_ratios": [1, 1, 1, 1.1]})
-    for ax, joint in zip(axes[:3], ("BC", "CF", "FT")):
-        for leg in LEGS:
-            name = f"angle_{leg}_{joint}"
-            if name in col:
-                ax.plot(t[window], np.degrees(s[window, col[name]]), lw=1.2, label=leg)
-        ax.set_ylabel(f"{joint} (deg)")
+    fig, axes = plt.subplots(len(kinds) + 1, 1, figsize=(11, 2.3 * len(kinds) + 3), sharex=True,
+                             gridspec_kw={"height_ratios": [1] * len(kinds) + [1.1]})
+    for ax, (kind, members) in zip(axes[:-1], kinds.items()):
+        for leg, name in members:
+            ax.plot(t[window], np.degrees(s[window, col[name]]), lw=1.2, label=leg)
+        ax.set_ylabel(f"{kind} (deg)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, ncol=6, loc="upper right")
-    gait = axes[3]
+    gait = axes[-1]
     for row, leg in enumerate(LEGS):
         ground = s[window, col[f"ground_{leg}"]] > 0
         _bars(gait, t[window], ground, row, "#555555")
@@ -97,7 +102,8 @@ def _joints(path, s, col, result, title):
             on_ball = s[window, col[f"ball_{leg}"]] > 0
             _bars(gait, t[window], on_ball, row, "#bf812d", height=0.35)
     gait.set_yticks(range(len(LEGS)))
-    gait.set_yticklabels([f"{leg} ({LEG_NAMES[leg]})" for leg in LEGS], fontsize=8)
+    gait.set_yticklabels([f"{leg} ({LEG_NAMES[leg]})" if leg in LEG_NAMES else leg
+                          for leg in LEGS], fontsize=8)
     gait.set_ylim(len(LEGS) - 0.5, -0.5)
     gait.set_xlabel("time (s)")
     gait.set_title("gait: grey = foot on the ground (stance)" +

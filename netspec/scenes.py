@@ -11,7 +11,13 @@ frozen `SceneInfo` (where the ramp is, whether there is a ball). Scene names:
               robot meets the slope on the way, as in the paper's Fig. 10
 
 The ramp is a tilted box 4 m long and 6 m wide (wide enough that a curving path cannot go round
-it) whose top face meets the floor along a line. Only this module and the adapter import mujoco.
+it) whose top face meets the floor along a line. Only this module, the adapter and the run loop
+import mujoco.
+
+Model conventions (what makes a model folder runnable; docs/running.md): one free joint carries
+the robot's root body; every foot is a geom `<leg>_foot` with a contact sensor `<leg>_ground`
+(foot vs the world body). Ball scenes add, per leg, a sensor `<leg>_ball` (the leg's subtree vs
+the ball) and `body_ball` (the root body's own geoms vs the ball).
 """
 
 from __future__ import annotations
@@ -51,7 +57,7 @@ def build_scene(model_dir: str | Path, scene: str, slope_deg: float, travel: int
         ramp_foot = ramp_dir * (RAMP_GAP_WALK if scene == "slope" else RAMP_FOOT_BALL)
         add_ramp(spec, ramp_foot, ramp_dir, slope_deg)
     if has_ball:
-        add_ball(spec)
+        add_ball(spec, robot_legs(spec.compile()))
     return spec.compile(), SceneInfo(scene, slope_deg if ramp_foot is not None else 0.0,
                                      has_ball, ramp_foot, ramp_dir)
 
@@ -75,7 +81,37 @@ def add_ramp(spec, foot_x: float, direction: int, slope_deg: float) -> None:
         friction=[1.0, 0.005, 0.0001], rgba=[0.62, 0.6, 0.52, 1])
 
 
-def add_ball(spec) -> None:
+def legs(model) -> list[str]:
+    """Leg names, from the model's `<leg>_ground` contact sensors, in model order."""
+    import mujoco
+    names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_SENSOR, i) or ""
+             for i in range(model.nsensor)]
+    return [n[: -len("_ground")] for n in names if n.endswith("_ground")]
+
+
+def root_joint(model) -> int:
+    """The robot's free joint: the first free joint that is not the ball's."""
+    import mujoco
+    for j in range(model.njnt):
+        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE and \
+                mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) != "ball":
+            return j
+    raise ValueError("the model has no free joint for the robot")
+
+
+def robot_legs(model) -> dict[str, tuple[str, str]]:
+    """leg -> (name of the leg's root body, name of the robot's root body)."""
+    root = int(model.jnt_bodyid[root_joint(model)])
+    out = {}
+    for leg in legs(model):
+        body = int(model.geom_bodyid[model.geom(f"{leg}_foot").id])
+        while int(model.body_parentid[body]) != root:
+            body = int(model.body_parentid[body])
+        out[leg] = (model.body(body).name, model.body(root).name)
+    return out
+
+
+def add_ball(spec, leg_roots: dict[str, tuple[str, str]]) -> None:
     """The dung ball on a free joint, and contact sensors telling leg-on-ball from ground."""
     import mujoco
     body = spec.worldbody.add_body(name="ball", pos=[-0.5, 0, BALL_RADIUS])
@@ -85,13 +121,15 @@ def add_ball(spec) -> None:
     body.add_geom(name="ball", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[BALL_RADIUS, 0, 0],
                   mass=BALL_MASS, condim=6, priority=1, friction=[1.0, 0.005, 0.002],
                   contype=4, conaffinity=11, rgba=[0.45, 0.3, 0.18, 1])
-    for leg in ("FL", "ML", "HL", "FR", "MR", "HR"):
+    for leg, (leg_body, _) in leg_roots.items():
         spec.add_sensor(name=f"{leg}_ball", type=mujoco.mjtSensor.mjSENS_CONTACT,
-                        objtype=mujoco.mjtObj.mjOBJ_XBODY, objname=f"{leg}_coxa",
+                        objtype=mujoco.mjtObj.mjOBJ_XBODY, objname=leg_body,
                         reftype=mujoco.mjtObj.mjOBJ_GEOM, refname="ball", intprm=[1, 0, 1])
-    spec.add_sensor(name="body_ball", type=mujoco.mjtSensor.mjSENS_CONTACT,
-                    objtype=mujoco.mjtObj.mjOBJ_GEOM, objname="body",
-                    reftype=mujoco.mjtObj.mjOBJ_GEOM, refname="ball", intprm=[1, 0, 1])
+    roots = {root for _, root in leg_roots.values()}
+    for root in roots:
+        spec.add_sensor(name="body_ball", type=mujoco.mjtSensor.mjSENS_CONTACT,
+                        objtype=mujoco.mjtObj.mjOBJ_BODY, objname=root,
+                        reftype=mujoco.mjtObj.mjOBJ_GEOM, refname="ball", intprm=[1, 0, 1])
 
 
 def uphill_distance(info: SceneInfo, ball_pos) -> float:

@@ -32,9 +32,16 @@ from .adapter import bind, signal_value
 from .diagnostics import Diagnostic, NetspecError, did_you_mean
 from .engine import Engine
 from .load import Loaded
-from .scenes import BALL_RADIUS, MAX_SLOPE_DEG, SCENES, build_scene, uphill_distance
+from .scenes import (
+    BALL_RADIUS,
+    MAX_SLOPE_DEG,
+    SCENES,
+    build_scene,
+    legs,
+    root_joint,
+    uphill_distance,
+)
 
-LEGS = ("FL", "ML", "HL", "FR", "MR", "HR")
 FALL_HEIGHT = 0.02       # body centre below this (m): fallen
 FALL_TILT = 45.0         # |roll| or |pitch| above this (deg, relative to the ground): fallen
 OFF_BALL_S = 3.0         # no robot-ball contact for this long: fell from the ball
@@ -150,20 +157,23 @@ def simulate_robot(loaded: Loaded, cfg: RunConfig) -> RunResult:
 
     # 1. the pose --------------------------------------------------------------------------
     neutral_cmd = binding.ctrl(neutral_outputs(net, inputs))
-    root = model.joint("root").qposadr[0]
+    leg_names = legs(model)
+    root_j = root_joint(model)
+    root = int(model.jnt_qposadr[root_j])
+    root_body = int(model.jnt_bodyid[root_j])
     yaw0 = math.radians(rng.uniform(-3, 3)) if perturb else 0.0
     data.qpos[root:root + 3] = [0, 0, 0.2]
     data.qpos[root + 3:root + 7] = _yaw_quat(yaw0)
     noise = np.radians(rng.uniform(-2, 2, len(neutral_cmd))) if perturb else 0.0
     data.qpos[binding.qpos_adr] = neutral_cmd + noise
     mujoco.mj_kinematics(model, data)
-    feet = [model.geom(f"{leg}_foot").id for leg in LEGS]
+    feet = [model.geom(f"{leg}_foot").id for leg in leg_names]
     lowest = min(data.geom_xpos[g][2] - model.geom_size[g][0] for g in feet)
     data.qpos[root + 2] -= lowest - 0.0005
     ball_q = None
     if scene.has_ball:
         ball_q = model.joint("ball").qposadr[0]
-        _place_ball(model, data, ball_q, rng.uniform(-0.01, 0.01) if perturb else 0.0)
+        _place_ball(model, data, ball_q, root_body, rng.uniform(-0.01, 0.01) if perturb else 0.0)
     data.ctrl[:] = neutral_cmd
     mujoco.mj_forward(model, data)
 
@@ -183,14 +193,15 @@ def simulate_robot(loaded: Loaded, cfg: RunConfig) -> RunResult:
     ticks = int(round(cfg.duration_s * rate))
     period = 1.0 / rate
     sd = data.sensordata
-    ground_adr = [model.sensor(f"{leg}_ground").adr[0] for leg in LEGS]
-    ball_adr = [model.sensor(f"{leg}_ball").adr[0] for leg in LEGS] if scene.has_ball else []
+    ground_adr = [model.sensor(f"{leg}_ground").adr[0] for leg in leg_names]
+    ball_adr = [model.sensor(f"{leg}_ball").adr[0] for leg in leg_names] if scene.has_ball \
+        else []
     body_ball_adr = model.sensor("body_ball").adr[0] if scene.has_ball else None
     signal_names = [s.name for s in binding.signals]
     columns = (["t", "x", "y", "z", "qw", "qx", "qy", "qz"] + [f"signal_{n}" for n in
                signal_names] + ["behaviour"] + [f"angle_{j}" for j in binding.joint_names]
-               + [f"cmd_{j}" for j in binding.joint_names] + [f"ground_{leg}" for leg in LEGS]
-               + ([f"ball_{leg}" for leg in LEGS] + ["ball_body", "ball_x", "ball_y", "ball_z"]
+               + [f"cmd_{j}" for j in binding.joint_names] + [f"ground_{leg}" for leg in leg_names]
+               + ([f"ball_{leg}" for leg in leg_names] + ["ball_body", "ball_x", "ball_y", "ball_z"]
                   if scene.has_ball else []))
     series = np.zeros((ticks + 1, len(columns)))
     behaviours = list(net.behaviours)
@@ -209,12 +220,13 @@ def simulate_robot(loaded: Loaded, cfg: RunConfig) -> RunResult:
     # two gathers per row: everything from qpos, everything from sensordata
     q_src = list(range(root, root + 7)) + list(binding.qpos_adr)
     q_dst = list(range(1, 8)) + list(range(ang0, ang0 + nj))
-    s_src, s_dst = list(ground_adr), list(range(g0, g0 + 6))
+    nl = len(leg_names)
+    s_src, s_dst = list(ground_adr), list(range(g0, g0 + nl))
     if ball_q is not None:
         q_src += list(range(ball_q, ball_q + 3))
-        q_dst += list(range(g0 + 13, g0 + 16))
+        q_dst += list(range(g0 + 2 * nl + 1, g0 + 2 * nl + 4))
         s_src += list(ball_adr) + [body_ball_adr]
-        s_dst += list(range(g0 + 6, g0 + 13))
+        s_dst += list(range(g0 + nl, g0 + 2 * nl + 1))
     q_src, q_dst, s_src, s_dst = (np.array(v, dtype=np.intp) for v in (q_src, q_dst, s_src,
                                                                           s_dst))
     cmd_cols = slice(ang0 + nj, ang0 + 2 * nj)
@@ -285,17 +297,17 @@ def simulate_robot(loaded: Loaded, cfg: RunConfig) -> RunResult:
         if cfg.progress is not None and (k % 150 == 0 or k == ticks - 1):
             cfg.progress((k + 1) / ticks)
     loop_wall = time.perf_counter() - loop_started
-    metrics = _metrics(cfg, scene, series, columns, switches, direction, yaw0, rate)
+    metrics = _metrics(cfg, scene, series, columns, switches, direction, yaw0, rate, leg_names)
     substeps = tuple(substep_edges[k + 1] - substep_edges[k] for k in range(ticks))
     return RunResult(metrics, columns, series, switches, binding.joint_names, scene, loop_wall,
                      start_state, substeps)
 
 
-def _place_ball(model, data, ball_q: int, lateral: float) -> None:
+def _place_ball(model, data, ball_q: int, root_body: int, lateral: float) -> None:
     """Slide the ball in from behind (-x) until it first touches the robot."""
     import mujoco
     ball_geom = model.geom("ball").id
-    robot_bodies = set(range(model.body("body").id, model.nbody)) - {model.body("ball").id}
+    robot_bodies = {b for b in range(model.nbody) if int(model.body_rootid[b]) == root_body}
     mujoco.mj_kinematics(model, data)
     rear = min(data.geom_xpos[g][0] - model.geom_rbound[g] for g in range(model.ngeom)
                if model.geom_bodyid[g] in robot_bodies)
@@ -328,7 +340,7 @@ def _check_state(model, data, t: float) -> None:
         raise SimulationError(t, what)
 
 
-def _metrics(cfg, scene, series, columns, switches, direction, yaw0, rate) -> dict:
+def _metrics(cfg, scene, series, columns, switches, direction, yaw0, rate, legs) -> dict:
     col = {c: i for i, c in enumerate(columns)}
     xy = series[:, [col["x"], col["y"]]]
     heading = np.array([math.cos(yaw0), math.sin(yaw0)])
@@ -358,15 +370,15 @@ def _metrics(cfg, scene, series, columns, switches, direction, yaw0, rate) -> di
         "success": False,
         "behaviour_switches": switches,
     }
-    ground = series[:, [col[f"ground_{leg}"] for leg in LEGS]] > 0
-    metrics["duty_factor"] = {leg: float(ground[1:, i].mean()) for i, leg in enumerate(LEGS)}
+    ground = series[:, [col[f"ground_{leg}"] for leg in legs]] > 0
+    metrics["duty_factor"] = {leg: float(ground[1:, i].mean()) for i, leg in enumerate(legs)}
     metrics["final_yaw_change_deg"] = float((eul[-1, 2] - math.degrees(yaw0) + 180) % 360 - 180)
     if not scene.has_ball:
         metrics["success"] = bool(not fell and direction * along[-1] >= WALK_SUCCESS)
         return metrics
     ball = series[:, [col["ball_x"], col["ball_y"], col["ball_z"]]]
     bdisp = (ball[:, :2] - ball[0, :2]) @ heading * direction
-    contact = series[:, [col[f"ball_{leg}"] for leg in LEGS] + [col["ball_body"]]].max(axis=1) > 0
+    contact = series[:, [col[f"ball_{leg}"] for leg in legs] + [col["ball_body"]]].max(axis=1) > 0
     dt = 1.0 / rate
     longest_off = run = 0
     for c in contact[1:]:
@@ -388,7 +400,7 @@ def _metrics(cfg, scene, series, columns, switches, direction, yaw0, rate) -> di
         "ball_contact_fraction": float(contact[1:].mean()),
         "longest_off_ball_s": round(longest_off * dt, 6),
         "leg_on_ball_fraction": {leg: float((series[1:, col[f"ball_{leg}"]] > 0).mean())
-                                 for leg in LEGS},
+                                 for leg in legs},
     })
     ok = not fell_off and not stuck
     if scene.ramp_foot_x is not None:

@@ -281,3 +281,17 @@ def test_video_frames_do_not_change_the_physics(beetle):
     plain = simulate_robot(beetle, RunConfig("forward_walking", duration_s=2))
     assert with_video.series.tobytes() == plain.series.tobytes()
     assert len(frames) == 60  # 30 frames per second of closed loop
+
+
+def test_another_robot_is_another_yaml_and_mjcf(tmp_path, capsys):
+    """Nothing in the run loop is beetle-specific: a 4-legged test robot runs too."""
+    net = ROOT / "tests" / "data" / "quadruped" / "trot.yaml"
+    loaded = load(net)
+    m = simulate_robot(loaded, RunConfig("trot", duration_s=3)).metrics
+    assert sorted(m["duty_factor"]) == ["LF", "LH", "RF", "RH"]
+    assert not m["fell"] and abs(m["distance_x_m"]) > 0.01
+    ball = simulate_robot(loaded, RunConfig("trot", scene="ball_flat", duration_s=2)).metrics
+    assert sorted(ball["leg_on_ball_fraction"]) == ["LF", "LH", "RF", "RH"]
+    out = tmp_path / "q"
+    assert main(["run", str(net), "--duration", "2", "--out", str(out)]) == 0
+    assert (out / "joints.png").stat().st_size > 1000
