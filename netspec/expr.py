@@ -16,7 +16,6 @@ from __future__ import annotations
 import ast
 import math
 from collections.abc import Callable, Mapping
-from typing import Union
 
 MAX_LENGTH = 500
 
@@ -165,27 +164,6 @@ def _eval(ir: IR, env: Mapping[str, float]) -> float:
         return result
     fn = FUNCTIONS[ir[1]][1]
     return fn(*(_eval(a, env) for a in ir[2]))
-
-
-def to_text(ir: IR) -> str:
-    """Human-readable form of IR (for diffs and diagrams)."""
-    kind = ir[0]
-    if kind == "num":
-        return f"{ir[1]:g}"
-    if kind == "param":
-        return ir[1]
-    if kind == "neg":
-        return f"-{_wrap(ir[1])}"
-    if kind == "bin":
-        return f"{_wrap(ir[2])} {ir[1]} {_wrap(ir[3])}"
-    return f"{ir[1]}({', '.join(to_text(a) for a in ir[2])})"
-
-
-def _wrap(ir: IR) -> str:
-    return f"({to_text(ir)})" if ir[0] == "bin" else to_text(ir)
-
-
-Number = Union[float, str]
 
 
 def constant(value: float) -> IR:

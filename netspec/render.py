@@ -19,8 +19,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import networkx as nx
-
 from .diagnostics import Diagnostic, NetspecError
 from .outputs import atomic_write
 from .resolve import ResolvedNetwork
@@ -293,15 +291,3 @@ def render(dot_text: str, path: str | Path) -> Path:
                  "graphviz), or write .dot")]) from None
     return atomic_write(path, lambda fh: fh.write(data), mode="wb")
 
-
-def unit_graph(net: ResolvedNetwork) -> nx.DiGraph:
-    """The collapsed graph (top-level neurons and instances) the default diagram draws."""
-    units = _Units(net, expand=False)
-    g = nx.DiGraph()
-    for n in net.neurons:
-        g.add_node(units.unit_of[n.name])
-    for s in net.synapses:
-        a, b = units.unit_of[s.pre], units.unit_of[s.post]
-        if a != b:
-            g.add_edge(a, b)
-    return g

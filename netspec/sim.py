@@ -208,6 +208,7 @@ def simulate_robot(loaded: Loaded, cfg: RunConfig) -> RunResult:
     current = cfg.behaviour
     filtered = [None] * len(binding.signals)
     counters = [0] * len(loaded.resolved.switches)
+    rule_signal = [signal_names.index(rule.signal) for rule in loaded.resolved.switches]
     switches: list[dict] = []
     t_sim0 = data.time
     substep_edges = [round(k * period / dt) for k in range(ticks + 1)]
@@ -256,7 +257,7 @@ def simulate_robot(loaded: Loaded, cfg: RunConfig) -> RunResult:
             if rule.source != current:
                 counters[r] = 0
                 continue
-            value = filtered[signal_names.index(rule.signal)]
+            value = filtered[rule_signal[r]]
             hit = (rule.above is not None and value > rule.above) or \
                   (rule.below is not None and value < rule.below)
             counters[r] = counters[r] + 1 if hit else 0
