@@ -1,7 +1,9 @@
-"""The `netspec` command line: check, info, simulate.
+"""The `netspec` command line: check, info, simulate, render, lint, schema, diff, run, tune.
 
 User mistakes print compiler-style diagnostics and exit 1, never a traceback; usage errors
-exit 2 (argparse). Heavy libraries load only in the commands that need them.
+exit 2 (argparse). Each command is a (name, add_arguments, handler) triple in `COMMANDS`;
+options shared by several commands are argparse parent parsers; the run and tune defaults come
+from `RunRequest` / `TuneRequest`. Heavy libraries load only in the commands that need them.
 """
 
 from __future__ import annotations
@@ -16,6 +18,10 @@ from pathlib import Path
 
 from . import __version__
 from .diagnostics import Diagnostic, NetspecError, did_you_mean, format_diagnostic
+from .run import DEFAULT_NETWORK, RunRequest
+from .tune import TuneRequest
+
+RUN = RunRequest()
 
 
 class _Parser(argparse.ArgumentParser):
@@ -47,107 +53,32 @@ def _positive_int(text: str) -> int:
     return value
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="netspec", description="Declarative neural controllers for robots.")
-    parser.add_argument("--version", action="version", version=f"netspec {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    sub.required = True
+# --- shared options ------------------------------------------------------------------------
 
-    p = sub.add_parser("check", help="validate network or module files")
-    p.add_argument("files", nargs="+", metavar="FILE")
+def _parent(*adders) -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(add_help=False)
+    for add in adders:
+        add(p)
+    return p
 
-    p = sub.add_parser("info", help="counts, inputs, motors and behaviours of a network")
-    p.add_argument("file", metavar="FILE")
-    p.add_argument("--json", action="store_true", help="print JSON")
 
-    p = sub.add_parser("simulate", help="step the network alone (no physics), write traces.csv")
-    p.add_argument("file", metavar="FILE")
+def _behaviour_option(p):
     p.add_argument("--behaviour", metavar="B", help="a behaviour of the network (input preset)")
-    p.add_argument("--set", dest="sets", action="append", type=_assignment, default=[],
-                   metavar="NEURON=VALUE", help="constant external input to a neuron")
+
+
+def _param_option(p):
     p.add_argument("--param", dest="params", action="append", type=_assignment, default=[],
                    metavar="NAME=VALUE", help="override a network parameter")
-    p.add_argument("--steps", type=_positive_int, required=True, metavar="N")
-    p.add_argument("--out", required=True, metavar="DIR")
-    p.add_argument("--plot", nargs="?", const="", default=None, metavar="NEURONS",
-                   help="also write traces.png; optionally a comma-separated list of neurons")
-
-    p = sub.add_parser("render", help="draw the network (graphviz): .svg, .png, .pdf or .dot")
-    p.add_argument("file", metavar="FILE")
-    p.add_argument("-o", "--output", required=True, metavar="OUT")
-    p.add_argument("--expand", action="store_true", help="draw the neurons inside modules")
-    p.add_argument("--weights", action="store_true", help="label synapses with their weights")
-    p.add_argument("--behaviour", metavar="B", help="grey out what is inactive in behaviour B")
-
-    p = sub.add_parser("lint", help="warnings for valid but likely wrong networks")
-    p.add_argument("files", nargs="+", metavar="FILE")
-
-    sub.add_parser("schema", help="print the JSON Schema of the network format")
-
-    p = sub.add_parser("diff", help="semantic diff of two networks")
-    p.add_argument("a", metavar="A")
-    p.add_argument("b", metavar="B")
-    p.add_argument("-o", "--output", metavar="OUT", help="also draw B with the changes marked")
-    p.add_argument("--expand", action="store_true", help="draw the neurons inside modules")
-
-    p = sub.add_parser("run", help="closed loop in MuJoCo: metrics, time series, plots, video")
-    p.add_argument("file", nargs="?", default=DEFAULT_NETWORK, metavar="FILE",
-                   help=f"network file (default {DEFAULT_NETWORK})")
-    p.add_argument("--behaviour", metavar="B", help="default: the network's default_behaviour")
-    p.add_argument("--scene", default="flat", metavar="S",
-                   help="flat, slope, ball_flat or ball_slope (default flat)")
-    p.add_argument("--slope-deg", type=float, default=15.0, metavar="D",
-                   help="ramp angle for the slope scenes, 0-30 (default 15)")
-    p.add_argument("--duration", type=float, default=120.0, metavar="SECONDS")
-    p.add_argument("--seed", type=int, default=0, metavar="K",
-                   help="0 = nominal start; K > 0 perturbs the start (see docs/running.md)")
-    p.add_argument("--out", metavar="DIR", help="a fresh directory (default runs/<time>-...)")
-    p.add_argument("--video", metavar="OUT.mp4", help="also render a video (offscreen)")
-    p.add_argument("--viewer", action="store_true", help="watch in MuJoCo's viewer (needs a "
-                   "display)")
-    p.add_argument("--param", dest="params", action="append", type=_assignment, default=[],
-                   metavar="NAME=VALUE", help="override a network parameter")
-    p.add_argument("--overlay", metavar="FILE", help="parameter overlay written by netspec tune")
-
-    p = sub.add_parser("tune", help="CMA-ES over the network's tunable parameters; writes an "
-                       "overlay")
-    p.add_argument("file", metavar="FILE")
-    p.add_argument("--behaviour", required=True, metavar="B")
-    p.add_argument("--scene", default="flat", metavar="S")
-    p.add_argument("--slope-deg", type=float, default=15.0, metavar="D")
-    p.add_argument("--duration", type=float, default=60.0, metavar="SECONDS")
-    p.add_argument("--seeds", default="0,1", metavar="K,K,...", help="seeds scored per candidate")
-    p.add_argument("--params", metavar="NAME,...", help="a subset of the tunable parameters")
-    p.add_argument("--objective", choices=("distance", "ball"), default=None,
-                   help="default: ball for ball scenes, distance otherwise")
-    p.add_argument("--aggregate", choices=("min", "mean"), default="min")
-    p.add_argument("--generations", type=_positive_int, default=10, metavar="G")
-    p.add_argument("--popsize", type=_positive_int, default=8, metavar="P")
-    p.add_argument("--sigma", type=float, default=0.1, help="initial step, in units of each "
-                   "parameter's range")
-    p.add_argument("--workers", type=_positive_int, default=2, metavar="N")
-    p.add_argument("--out", required=True, metavar="DIR")
-    p.add_argument("--resume", action="store_true", help="continue the search saved in DIR")
-    return parser
 
 
-DEFAULT_NETWORK = "networks/dung_beetle.yaml"
+def _scene_options(p):
+    p.add_argument("--scene", default=RUN.scene, metavar="S",
+                   help=f"flat, slope, ball_flat or ball_slope (default {RUN.scene})")
+    p.add_argument("--slope-deg", type=float, default=RUN.slope_deg, metavar="D",
+                   help=f"ramp angle for the slope scenes, 0-30 (default {RUN.slope_deg:g})")
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
-    try:
-        commands = {"check": cmd_check, "info": cmd_info, "simulate": cmd_simulate,
-                    "render": cmd_render, "lint": cmd_lint, "schema": cmd_schema,
-                    "diff": cmd_diff, "run": cmd_run, "tune": cmd_tune}
-        return commands[args.command](args)
-    except NetspecError as exc:
-        _print_diagnostics(exc.diagnostics)
-        return 1
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return 130
-
+# --- commands ------------------------------------------------------------------------------
 
 def _print_diagnostics(diagnostics: Sequence[Diagnostic]) -> None:
     cache: dict[str, list[str]] = {}
@@ -162,78 +93,74 @@ def _print_diagnostics(diagnostics: Sequence[Diagnostic]) -> None:
 
 
 def _load(path: str, params=None):
-    from .load import load
+    from .pipeline import load
     return load(path, params)
 
 
 def _load_each(files, failed: list):
-    """Yield (file, loaded) for each file that loads; print the diagnostics of the others."""
+    """Yield (file, network) for each file that loads; print the diagnostics of the others."""
     for file in files:
         try:
-            loaded = _load(file)
+            network = _load(file)
         except NetspecError as exc:
             _print_diagnostics(exc.diagnostics)
             failed.append(file)
             continue
-        yield file, loaded
+        yield file, network
+
+
+def _unknown_behaviour(net, name: str) -> Diagnostic:
+    return Diagnostic("unknown-behaviour", f"--behaviour: network {net.name!r} has no behaviour "
+                      f"{name!r}", None, hint=did_you_mean(name, net.behaviours)
+                      or "it declares no behaviours")
+
+
+def add_check(p):
+    p.add_argument("files", nargs="+", metavar="FILE")
 
 
 def cmd_check(args) -> int:
     failed: list = []
-    for file, loaded in _load_each(args.files, failed):
-        net = loaded.resolved
+    for file, network in _load_each(args.files, failed):
+        net = network.resolved
         kind = "module" if net.is_module else "network"
         print(f"{file}: ok ({kind} {net.name}: {len(net.neurons)} neurons, "
               f"{len(net.synapses)} synapses)")
     return 1 if failed else 0
 
 
+def add_info(p):
+    p.add_argument("file", metavar="FILE")
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+
 def cmd_info(args) -> int:
-    from .graph import summary
-    loaded = _load(args.file)
-    info = summary(loaded.resolved, loaded.graph)
-    if args.json:
-        print(json.dumps(info, indent=2))
-        return 0
-    print(f"{info['name']} ({info['file']}), {info['rate_hz']:g} Hz")
-    print(f"  neurons:    {info['neurons']}  "
-          + ", ".join(f"{k} {v}" for k, v in info["neuron_types"].items()))
-    print(f"  synapses:   {info['synapses']} ({info['zero_delay_synapses']} zero-delay)")
-    inst = ", ".join(f"{k} x{v}" for k, v in info["instances"].items()) or "none"
-    print(f"  instances:  {inst}")
-    print(f"  parameters: {len(info['parameters'])}")
-    print(f"  inputs:     {', '.join(info['inputs']) or 'none'}")
-    print(f"  motors:     {', '.join(info['motors']) or 'none'}")
-    default = info["default_behaviour"]
-    behs = [b + (" (default)" if b == default else "") for b in info["behaviours"]]
-    print(f"  behaviours: {', '.join(behs) or 'none'}")
-    robot = loaded.resolved.robot
-    if robot is not None:
-        import os
-        where = os.path.relpath(robot.model_dir)
-        print(f"  robot:      {where} ({len(robot.motors)} motors, signals: "
-              f"{', '.join(s.name for s in robot.signals) or 'none'})")
-    for sw in loaded.resolved.switches:
-        cond = f"> {sw.above:g}" if sw.above is not None else f"< {sw.below:g}"
-        print(f"  switch:     {sw.source} -> {sw.target} when {sw.signal} {cond} for "
-              f"{sw.for_steps} steps")
+    from .views.info import summary, text
+    network = _load(args.file)
+    print(json.dumps(summary(network), indent=2) if args.json else text(network))
     return 0
 
 
+def add_simulate(p):
+    p.add_argument("file", metavar="FILE")
+    p.add_argument("--set", dest="sets", action="append", type=_assignment, default=[],
+                   metavar="NEURON=VALUE", help="constant external input to a neuron")
+    p.add_argument("--steps", type=_positive_int, required=True, metavar="N")
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--plot", nargs="?", const="", default=None, metavar="NEURONS",
+                   help="also write traces.png; optionally a comma-separated list of neurons")
+
+
 def cmd_simulate(args) -> int:
+    from .artifacts import atomic_write, manifest, write_json
     from .engine import Engine
-    from .outputs import atomic_write, manifest, write_json
-    params = dict(args.params)
-    loaded = _load(args.file, params)
-    net = loaded.compiled
+    network = _load(args.file, dict(args.params))
+    net = network.compile()
     inputs: dict[str, float] = {}
     behaviour = args.behaviour or net.default_behaviour
     problems = []
     if args.behaviour is not None and args.behaviour not in net.behaviours:
-        problems.append(Diagnostic("unknown-behaviour", f"--behaviour: network {net.name!r} has "
-                                   f"no behaviour {args.behaviour!r}", None,
-                                   hint=did_you_mean(args.behaviour, net.behaviours)
-                                   or "it declares no behaviours"))
+        problems.append(_unknown_behaviour(net, args.behaviour))
     elif behaviour is not None:
         inputs.update(net.behaviours[behaviour])
     for name, value in args.sets:
@@ -250,63 +177,81 @@ def cmd_simulate(args) -> int:
             plot_names.append(name)
     if problems:
         raise NetspecError(problems)
-    engine = Engine(net, inputs=inputs)
-    trace = engine.run(args.steps)
-    names = [net.names[i] for i in net.declared]
+    trace = Engine(net).run(args.steps, inputs=inputs)
     out = Path(args.out)
 
     def write_csv(fh):
         w = csv.writer(fh, lineterminator="\n")
-        w.writerow(["step", *names])
-        for k, row in enumerate(trace.tolist()):
+        w.writerow(["step", *trace.names])
+        for k, row in enumerate(trace.to_numpy().tolist()):
             w.writerow([k, *(repr(v) for v in row)])
 
     atomic_write(out / "traces.csv", write_csv)
     written = ["traces.csv"]
     if args.plot is not None:
-        from .plots import plot_traces
-        panels = _plot_panels(loaded, plot_names)
+        from .views.plots import plot_traces
+        panels = _plot_panels(network, plot_names)
         title = f"{net.name}" + (f", behaviour {behaviour}" if behaviour else "")
-        plot_traces(out / "traces.png", trace, names, panels, net.rate_hz, title)
+        plot_traces(out / "traces.png", trace.to_numpy(), trace.names, panels, net.rate_hz,
+                    title)
         written.append("traces.png")
     write_json(out / "manifest.json", manifest(
         args.file, command="simulate", behaviour=behaviour, inputs=inputs,
-        parameters={p.name: p.value for p in loaded.resolved.parameters}, steps=args.steps,
-        files=written + ["manifest.json"]))
+        parameters=network.parameters, steps=args.steps, files=written + ["manifest.json"]))
     print(f"wrote {', '.join(str(out / w) for w in written)} ({args.steps} steps, "
-          f"{len(names)} neurons)")
+          f"{net.n} neurons)")
     return 0
 
 
+def _plot_panels(network, chosen: list[str]) -> dict[str, list[str]]:
+    """Neurons to plot, one panel per module (the paper's Figs. 3-5 for the beetle)."""
+    if chosen:
+        return {"output": chosen}
+    panels: dict[str, list[str]] = {}
+    for inst in network.resolved.instances:
+        members = panels.setdefault(inst.module, [])
+        if len(members) < 4:
+            members.extend(v for v in inst.outputs.values() if v not in members)
+            del members[4:]
+    if not panels:
+        named = [n.name for n in network.resolved.neurons if n.group is None]
+        panels = {"output": named[:6]}
+    return panels
+
+
+def add_render(p):
+    p.add_argument("file", metavar="FILE")
+    p.add_argument("-o", "--output", required=True, metavar="OUT")
+    p.add_argument("--expand", action="store_true", help="draw the neurons inside modules")
+    p.add_argument("--weights", action="store_true", help="label synapses with their weights")
+
+
 def cmd_render(args) -> int:
-    from .render import FORMATS, RenderOptions, active_neurons, network_dot, render
+    from .views.render import FORMATS, RenderOptions, active_neurons, network_dot, render
     fmt = Path(args.output).suffix.lstrip(".").lower()
     if fmt not in FORMATS:
         raise NetspecError([Diagnostic("bad-format", f"-o {args.output}: unknown format "
                                        f"{fmt or '(none)'!r}; use .svg, .png, .pdf or .dot",
                                        None)])
-    loaded = _load(args.file)
+    network = _load(args.file)
     options = RenderOptions(expand=args.expand, weights=args.weights)
     if args.behaviour is not None:
-        net = loaded.compiled
+        net = network.compile()
         if args.behaviour not in net.behaviours:
-            raise NetspecError([Diagnostic(
-                "unknown-behaviour", f"--behaviour: network {net.name!r} has no behaviour "
-                f"{args.behaviour!r}", None, hint=did_you_mean(args.behaviour, net.behaviours)
-                or "it declares no behaviours")])
-        options.active = active_neurons(loaded.resolved, net, dict(net.behaviours[args.behaviour]))
+            raise NetspecError([_unknown_behaviour(net, args.behaviour)])
+        options.active = active_neurons(net, dict(net.behaviours[args.behaviour]))
         options.title = f"{net.name}: behaviour {args.behaviour}"
-    render(network_dot(loaded.resolved, options), args.output)
+    render(network_dot(network.resolved, options), args.output)
     print(f"wrote {args.output}")
     return 0
 
 
 def cmd_lint(args) -> int:
     """Warnings never fail: exit 0 unless a file is invalid (then 1, as `check`)."""
-    from .lint import lint
+    from .views.lint import lint
     failed: list = []
-    for file, loaded in _load_each(args.files, failed):
-        found = lint(loaded)
+    for file, network in _load_each(args.files, failed):
+        found = lint(network)
         _print_diagnostics(found)
         warnings = sum(1 for d in found if d.severity == "warning")
         print(f"{file}: {warnings} warning(s)")
@@ -314,18 +259,25 @@ def cmd_lint(args) -> int:
 
 
 def cmd_schema(args) -> int:
-    from .spec import json_schema
+    from .lang.spec import json_schema
     print(json.dumps(json_schema(), indent=2))
     return 0
 
 
+def add_diff(p):
+    p.add_argument("a", metavar="A")
+    p.add_argument("b", metavar="B")
+    p.add_argument("-o", "--output", metavar="OUT", help="also draw B with the changes marked")
+    p.add_argument("--expand", action="store_true", help="draw the neurons inside modules")
+
+
 def cmd_diff(args) -> int:
-    from .diff import diff_networks, format_changes, highlights
+    from .views.diff import diff_networks, format_changes, highlights
     a, b = _load(args.a), _load(args.b)
     changes = diff_networks(a.resolved, b.resolved)
     sys.stdout.write(format_changes(changes, args.a, args.b))
     if args.output:
-        from .render import RenderOptions, network_dot, render
+        from .views.render import RenderOptions, network_dot, render
         nodes, edges, removed = highlights(a.resolved, b.resolved, changes)
         counts = {op: sum(1 for c in changes if c.op == op) for op in "+-~"}
         title = (f"{Path(args.a).name} -> {Path(args.b).name}: {counts['+']} added (green), "
@@ -338,49 +290,135 @@ def cmd_diff(args) -> int:
     return 0
 
 
+def add_run(p):
+    p.add_argument("file", nargs="?", default=RUN.file, metavar="FILE",
+                   help=f"network file (default {DEFAULT_NETWORK})")
+    p.add_argument("--duration", type=float, default=RUN.duration_s, metavar="SECONDS",
+                   help=f"closed-loop time (default {RUN.duration_s:g})")
+    p.add_argument("--seed", type=int, default=RUN.seed, metavar="K",
+                   help="0 = nominal start; K > 0 perturbs the start (see docs/running.md)")
+    p.add_argument("--out", metavar="DIR", help="a fresh directory (default runs/<time>-...)")
+    p.add_argument("--video", metavar="OUT.mp4", help="also render a video (offscreen)")
+    p.add_argument("--viewer", action="store_true", help="watch in MuJoCo's viewer (needs a "
+                   "display)")
+    p.add_argument("--overlay", metavar="FILE", help="parameter overlay written by netspec tune")
+
+
+def _progress(total: float):
+    def show(frac: float) -> None:
+        filled = int(frac * 30)
+        sys.stderr.write(f"\r  [{'#' * filled}{'.' * (30 - filled)}] {frac * 100:5.1f}%  "
+                         f"{frac * total:6.1f}/{total:g} s simulated")
+        sys.stderr.flush()
+    return show
+
+
 def cmd_run(args) -> int:
-    from .runio import run_command
-    return run_command(args, _load)
+    from .run import run, summary
+    request = RunRequest(file=args.file, behaviour=args.behaviour, scene=args.scene,
+                         slope_deg=args.slope_deg, duration_s=args.duration, seed=args.seed,
+                         out=args.out, video=args.video, viewer=args.viewer,
+                         params=dict(args.params), overlay=args.overlay)
+    tty = sys.stderr.isatty()
+    try:
+        outcome = run(request, progress=_progress(request.duration_s) if tty else None)
+    finally:
+        if tty:
+            print(file=sys.stderr)
+    print(summary(outcome))
+    return 0
+
+
+TUNE = TuneRequest(network="", behaviour="", out="")
+
+
+def add_tune(p):
+    p.add_argument("file", metavar="FILE")
+    p.add_argument("--behaviour", required=True, metavar="B", help="the behaviour to tune")
+    p.add_argument("--duration", type=float, default=TUNE.duration_s, metavar="SECONDS",
+                   help=f"closed-loop time per trial (default {TUNE.duration_s:g})")
+    p.add_argument("--seeds", default=",".join(map(str, TUNE.seeds)), metavar="K,K,...",
+                   help="seeds scored per candidate")
+    p.add_argument("--params", metavar="NAME,...", help="a subset of the tunable parameters")
+    p.add_argument("--objective", choices=("distance", "ball"), default=None,
+                   help="default: ball for ball scenes, distance otherwise")
+    p.add_argument("--aggregate", choices=("min", "mean"), default=TUNE.aggregate)
+    p.add_argument("--generations", type=_positive_int, default=TUNE.generations, metavar="G")
+    p.add_argument("--popsize", type=_positive_int, default=TUNE.popsize, metavar="P")
+    p.add_argument("--sigma", type=float, default=TUNE.sigma, help="initial step, in units of "
+                   "each parameter's range")
+    p.add_argument("--workers", type=_positive_int, default=TUNE.workers, metavar="N")
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--resume", action="store_true", help="continue the search saved in DIR")
 
 
 def cmd_tune(args) -> int:
-    from .sim import RunConfig, check_config
-    from .tune import TuneJob, plan, run_tune
-    loaded = _load(args.file)
-    names, lo, hi = plan(loaded, [n.strip() for n in args.params.split(",")]
-                         if args.params else None)
+    from .tune import tune
     try:
         seeds = tuple(int(k) for k in args.seeds.split(","))
     except ValueError:
         raise NetspecError([Diagnostic("bad-value", f"--seeds {args.seeds!r}: expected "
                                        "comma-separated whole numbers", None)]) from None
-    check_config(loaded, RunConfig(behaviour=args.behaviour, scene=args.scene,
-                                   slope_deg=args.slope_deg, duration_s=args.duration))
-    objective = args.objective or ("ball" if args.scene.startswith("ball") else "distance")
-    job = TuneJob(str(args.file), tuple(names), tuple(lo), tuple(hi), args.behaviour,
-                  args.scene, args.slope_deg, args.duration, seeds, objective, args.aggregate)
-    values = {p.name: p.value for p in loaded.resolved.parameters}
-    result = run_tune(job, [values[n] for n in names], Path(args.out), args.generations,
-                      args.popsize, args.sigma, args.workers, args.resume)
+    request = TuneRequest(
+        network=str(args.file), behaviour=args.behaviour, out=args.out, scene=args.scene,
+        slope_deg=args.slope_deg, duration_s=args.duration, seeds=seeds,
+        params=tuple(n.strip() for n in args.params.split(",")) if args.params else None,
+        objective=args.objective, aggregate=args.aggregate, generations=args.generations,
+        popsize=args.popsize, sigma=args.sigma, workers=args.workers, resume=args.resume)
+    result = tune(request)
     print(f"best score {result['score']:.4f} after {result['generations']} generations; "
           f"overlay: {Path(args.out) / 'overlay.yaml'}")
     return 0
 
 
-def _plot_panels(loaded, chosen: list[str]) -> dict[str, list[str]]:
-    """Neurons to plot, one panel per module (the paper's Figs. 3-5 for the beetle)."""
-    if chosen:
-        return {"output": chosen}
-    panels: dict[str, list[str]] = {}
-    for inst in loaded.resolved.instances:
-        members = panels.setdefault(inst.module, [])
-        if len(members) < 4:
-            members.extend(v for v in inst.outputs.values() if v not in members)
-            del members[4:]
-    if not panels:
-        named = [n.name for n in loaded.resolved.neurons if n.group is None]
-        panels = {"output": named[:6]}
-    return panels
+def _nothing(p):
+    pass
+
+
+BEHAVIOUR = _parent(_behaviour_option)
+PARAM = _parent(_param_option)
+SCENE = _parent(_scene_options)
+
+# name, help, parents, add_arguments, handler
+COMMANDS = [
+    ("check", "validate network or module files", [], add_check, cmd_check),
+    ("info", "counts, inputs, motors and behaviours of a network", [], add_info, cmd_info),
+    ("simulate", "step the network alone (no physics), write traces.csv",
+     [BEHAVIOUR, PARAM], add_simulate, cmd_simulate),
+    ("render", "draw the network (graphviz): .svg, .png, .pdf or .dot", [BEHAVIOUR],
+     add_render, cmd_render),
+    ("lint", "warnings for valid but likely wrong networks", [], add_check, cmd_lint),
+    ("schema", "print the JSON Schema of the network format", [], _nothing, cmd_schema),
+    ("diff", "semantic diff of two networks", [], add_diff, cmd_diff),
+    ("run", "closed loop in MuJoCo: metrics, time series, plots, video",
+     [BEHAVIOUR, SCENE, PARAM], add_run, cmd_run),
+    ("tune", "CMA-ES over the network's tunable parameters; writes an overlay",
+     [SCENE], add_tune, cmd_tune),
+]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="netspec", description="Declarative neural controllers for robots.")
+    parser.add_argument("--version", action="version", version=f"netspec {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    for name, help_text, parents, add, handler in COMMANDS:
+        p = sub.add_parser(name, help=help_text, parents=parents)
+        add(p)
+        p.set_defaults(handler=handler)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.handler(args)
+    except NetspecError as exc:
+        _print_diagnostics(exc.diagnostics)
+        return 1
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover

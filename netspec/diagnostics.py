@@ -2,7 +2,7 @@
 
 Every stage reports user mistakes as `Diagnostic` records (a stable kebab-case `code`, a
 message, a `SourceSpan` into the user's text, an optional key path and hint) and raises
-`NetspecError` carrying all of them at once. Only the CLI turns them into text:
+`NetworkError` carrying all of them at once. Only the CLI turns them into text:
 
     networks/x.yaml:14:13: error[unknown-neuron]: synapses[3].to: no neuron named 'hip_l'
         to: hip_l
@@ -34,7 +34,11 @@ class SourceSpan:
 
 @dataclass(frozen=True)
 class Diagnostic:
-    """One problem found in the user's input."""
+    """One problem found in the user's input.
+
+    `file`, `line` and `col` repeat the span's fields (None when the problem is not in a file,
+    e.g. a command-line option), so a record reads like pydantic's error dicts.
+    """
 
     code: str
     message: str
@@ -43,13 +47,28 @@ class Diagnostic:
     hint: str | None = None
     severity: Severity = "error"
 
+    @property
+    def file(self) -> str | None:
+        return self.span.file if self.span else None
 
-class NetspecError(Exception):
+    @property
+    def line(self) -> int | None:
+        return self.span.line if self.span else None
+
+    @property
+    def col(self) -> int | None:
+        return self.span.col if self.span else None
+
+
+class NetworkError(ValueError):
     """Raised by any stage when the user's input is wrong; carries every diagnostic found."""
 
     def __init__(self, diagnostics: Iterable[Diagnostic]):
         self.diagnostics: tuple[Diagnostic, ...] = tuple(diagnostics)
-        super().__init__("; ".join(d.message for d in self.diagnostics))
+        super().__init__("\n".join(format_diagnostic(d) for d in self.diagnostics))
+
+
+NetspecError = NetworkError  # the name the stages use; `NetworkError` is the public one
 
 
 @dataclass
@@ -78,11 +97,9 @@ class Collector:
             raise NetspecError(self.diagnostics)
 
 
-def did_you_mean(name: str, candidates: Iterable[str], *, listing: int = 8) -> str | None:
-    """A hint naming the closest candidates, or listing what exists when nothing is close."""
+def close_matches(name: str, candidates: Iterable[str]) -> list[str]:
+    """Up to three candidates close to `name` (spelling, one edit, or case)."""
     options = sorted(set(candidates))
-    if not options:
-        return None
     close = difflib.get_close_matches(name, options, n=3, cutoff=0.6)
     if not close:  # short names: one edit away is close enough ('MJ' -> 'MI')
         close = [o for o in options if _one_edit(name.lower(), o.lower())][:3]
@@ -90,6 +107,15 @@ def did_you_mean(name: str, candidates: Iterable[str], *, listing: int = 8) -> s
         lowered = {o.lower(): o for o in options}
         if name.lower() in lowered:
             close = [lowered[name.lower()]]
+    return close
+
+
+def did_you_mean(name: str, candidates: Iterable[str], *, listing: int = 8) -> str | None:
+    """A hint naming the closest candidates, or listing what exists when nothing is close."""
+    options = sorted(set(candidates))
+    if not options:
+        return None
+    close = close_matches(name, options)
     if close:
         return "did you mean " + " or ".join(repr(c) for c in close) + "?"
     shown = ", ".join(options[:listing]) + (", ..." if len(options) > listing else "")

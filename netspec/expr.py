@@ -16,6 +16,7 @@ from __future__ import annotations
 import ast
 import math
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 
 MAX_LENGTH = 500
 
@@ -168,3 +169,34 @@ def _eval(ir: IR, env: Mapping[str, float]) -> float:
 
 def constant(value: float) -> IR:
     return ("num", float(value))
+
+
+@dataclass(frozen=True)
+class Expr:
+    """A numeric field as the user wrote it, parsed once: its IR and its text.
+
+    The spec stage builds these; resolve, lint and diff read `ir` and never parse again.
+    `text` is None for a plain number.
+    """
+
+    ir: IR
+    text: str | None = None
+
+    @classmethod
+    def of(cls, raw: float | str) -> Expr:
+        """A number, or expression text parsed now (raises `ExprError`)."""
+        if isinstance(raw, str):
+            return cls(parse(raw), raw)
+        return cls(constant(raw))
+
+    @property
+    def free(self) -> frozenset[str]:
+        return free_params(self.ir)
+
+    @property
+    def literal(self) -> float | None:
+        """The number, if the field is a plain number."""
+        return self.ir[1] if self.ir[0] == "num" else None
+
+    def __str__(self) -> str:
+        return self.text if self.text is not None else f"{self.ir[1]:g}"

@@ -1,8 +1,8 @@
 """`netspec tune`: CMA-ES over the parameters a network marks `tunable`, scored by run metrics.
 
-Contract: the search runs in a normalised box (each parameter's [min, max] mapped to [0, 1]),
+Contract: `tune(TuneRequest)` runs the search. It runs in a normalised box (each parameter's [min, max] mapped to [0, 1]),
 starts from the network's current values, scores every candidate on several seeds with
-`netspec.sim` (in parallel worker processes), and after each generation saves its state to
+`netspec.robot` trials (in parallel worker processes), and after each generation saves its state to
 OUT/state.pkl and appends OUT/history.csv, so `--resume` continues where it stopped. The best
 values found are written as a YAML overlay (OUT/overlay.yaml) for review; the network file is
 never edited. Use the overlay with `netspec run FILE --overlay OUT/overlay.yaml`.
@@ -24,10 +24,31 @@ from pathlib import Path
 
 import numpy as np
 
+from .artifacts import atomic_write
 from .diagnostics import Diagnostic, NetspecError, did_you_mean
-from .outputs import atomic_write
 
 OBJECTIVES = ("distance", "ball")
+
+
+@dataclass(frozen=True)
+class TuneRequest:
+    """Everything `netspec tune` is asked to do; the defaults are the command's defaults."""
+
+    network: str
+    behaviour: str
+    out: str
+    scene: str = "flat"
+    slope_deg: float = 15.0
+    duration_s: float = 60.0
+    seeds: tuple[int, ...] = (0, 1)
+    params: tuple[str, ...] | None = None   # None: every tunable parameter
+    objective: str | None = None            # None: ball for ball scenes, distance otherwise
+    aggregate: str = "min"
+    generations: int = 10
+    popsize: int = 8
+    sigma: float = 0.1
+    workers: int = 2
+    resume: bool = False
 
 
 @dataclass(frozen=True)
@@ -63,8 +84,8 @@ def _init(job: TuneJob) -> None:
 
 
 def _evaluate(u: list[float]) -> float:
-    from .load import load
-    from .sim import RunConfig, SimulationError, simulate_robot
+    from .pipeline import load
+    from .robot.trial import RunConfig, SimulationError, simulate_robot
     job: TuneJob = _WORKER["job"]
     params = {n: lo + min(1.0, max(0.0, x)) * (hi - lo)
               for n, lo, hi, x in zip(job.names, job.lo, job.hi, u)}
@@ -94,6 +115,25 @@ def plan(loaded, names: list[str] | None) -> tuple[list[str], list[float], list[
         raise NetspecError([Diagnostic("unknown-parameter", f"--params: {n!r} is not tunable",
                                        None, hint=did_you_mean(n, tunable)) for n in bad])
     return chosen, [tunable[n].lo for n in chosen], [tunable[n].hi for n in chosen]
+
+
+def tune(request: TuneRequest, log=print) -> dict:
+    """Check the request, run (or resume) the search, write the overlay; returns the best."""
+    from .pipeline import load
+    from .robot.trial import Controller, RunConfig, check_config
+    network = load(request.network)
+    names, lo, hi = plan(network, list(request.params) if request.params else None)
+    check_config(Controller.of(network), RunConfig(
+        behaviour=request.behaviour, scene=request.scene, slope_deg=request.slope_deg,
+        duration_s=request.duration_s))
+    objective = request.objective or ("ball" if request.scene.startswith("ball")
+                                      else "distance")
+    job = TuneJob(request.network, tuple(names), tuple(lo), tuple(hi), request.behaviour,
+                  request.scene, request.slope_deg, request.duration_s, tuple(request.seeds),
+                  objective, request.aggregate)
+    start = [network.parameters[n] for n in names]
+    return run_tune(job, start, Path(request.out), request.generations, request.popsize,
+                    request.sigma, request.workers, request.resume, log)
 
 
 def run_tune(job: TuneJob, start: list[float], out: Path, generations: int, popsize: int,

@@ -1,20 +1,21 @@
 """A slow, obviously-correct per-neuron stepper of a ResolvedNetwork, for tests only.
 
-It works on names and adjacency lists, not on compiled arrays, and writes the sawtooth from
-its textbook description (controller.md section 2), so it shares no code with the engine.
+It works on names and adjacency lists, not on compiled arrays, and steps each neuron with its
+type's scalar reference rule (`NeuronType.reference_step`: for the sawtooth, the textbook
+formula of controller.md section 2), so it shares no code with the engine's kernels.
 """
 
 from __future__ import annotations
 
-import math
+from netspec import expr, neurons
+from netspec.ir import Value, parameter_env
 
 
 class ReferenceStepper:
     def __init__(self, resolved, inputs=None, params=None):
-        from netspec import expr
-        from netspec.resolve import parameter_env
         env = parameter_env(resolved.parameters, params or {})
         ev = lambda v: expr.evaluate(v.ir, env)  # noqa: E731
+        self.dt = 1.0 / resolved.rate_hz
         self.neurons = list(resolved.neurons)
         self.names = [n.name for n in self.neurons]
         self.incoming = {n.name: [] for n in self.neurons}
@@ -22,40 +23,16 @@ class ReferenceStepper:
             self.incoming[s.post].append((s.pre, ev(s.weight), s.delay))
         self.bias = {n.name: ev(n.bias) for n in self.neurons}
         self.init = {n.name: ev(n.init) for n in self.neurons}
-        self.params = {n.name: {k: ev(v) for k, v in n.params.items()} for n in self.neurons}
+        self.params = {n.name: {k: ev(v) if isinstance(v, Value) else v
+                                for k, v in n.params.items()} for n in self.neurons}
+        self.types = {n.name: neurons.get(n.type) for n in self.neurons}
         self.inputs = dict(inputs or {})
         self.reset()
 
     def reset(self):
         self.out = dict(self.init)
-        self.saw = {n.name: {"up": None, "n": 0, "complete": False,
-                             "D_up": self.params[n.name].get("initial_rise_steps", 0.0),
-                             "D_down": self.params[n.name].get("initial_fall_steps", 0.0)}
-                    for n in self.neurons if n.type == "threshold_sawtooth"}
-
-    def _f(self, neuron, a):
-        if neuron.type == "tanh":
-            return math.tanh(a)
-        if neuron.type == "linear":
-            p = self.params[neuron.name]
-            if "clip_lo" in p:
-                return min(max(a, p["clip_lo"]), p["clip_hi"])
-            return a
-        st = self.saw[neuron.name]
-        up = a >= self.params[neuron.name]["threshold"]
-        if st["up"] is not None and up == st["up"]:
-            st["n"] += 1
-        else:
-            if st["complete"]:
-                st["D_up" if st["up"] else "D_down"] = st["n"]
-            st["complete"] = st["up"] is not None
-            st["up"], st["n"] = up, 1
-        D = st["D_up"] if up else st["D_down"]
-        if D > 0:
-            y = 2.0 * st["n"] / D - 1.0 if up else 1.0 - 2.0 * st["n"] / D
-        else:
-            y = 1.0 if up else -1.0
-        return min(max(y, -1.0), 1.0)
+        self.state = {n: self.types[n].reference_state(self.params[n], self.init[n], self.dt)
+                      for n in self.names}
 
     def step(self):
         old = self.out
@@ -66,14 +43,16 @@ class ReferenceStepper:
             progressed = False
             rest = []
             for neuron in pending:
-                zero_sources = [pre for pre, _, d in self.incoming[neuron.name] if d == 0]
+                name = neuron.name
+                zero_sources = [pre for pre, _, d in self.incoming[name] if d == 0]
                 if any(pre not in new for pre in zero_sources):
                     rest.append(neuron)
                     continue
-                a = self.bias[neuron.name] + self.inputs.get(neuron.name, 0.0)
-                for pre, w, d in self.incoming[neuron.name]:
+                a = self.bias[name] + self.inputs.get(name, 0.0)
+                for pre, w, d in self.incoming[name]:
                     a += w * (old[pre] if d == 1 else new[pre])
-                new[neuron.name] = self._f(neuron, a)
+                new[name] = self.types[name].reference_step(a, self.state[name],
+                                                            self.params[name], self.dt)
                 progressed = True
             if not progressed:
                 raise RuntimeError("zero-delay cycle")

@@ -1,8 +1,8 @@
 """`netspec diff`: semantic changes between two networks, and the highlighted diagram."""
 
 from netspec.cli import main
-from netspec.diff import diff_networks
-from netspec.load import load
+from netspec.pipeline import load
+from netspec.views.diff import diff_networks
 
 A = """netspec: 1
 name: d

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from netspec.engine import Engine
-from netspec.load import load
+from netspec.pipeline import load
 
 
 def upward_crossings(x, level=0.0):
@@ -14,11 +14,7 @@ def upward_crossings(x, level=0.0):
 @pytest.fixture(scope="module")
 def beetle(request):
     loaded = load(request.config.rootpath / "networks" / "dung_beetle.yaml")
-    net = loaded.compiled
-    engine = Engine(net, inputs=net.behaviours["forward_walking"])
-    trace = engine.run(1200)
-    names = [net.names[i] for i in net.declared]
-    return {n: trace[:, k] for k, n in enumerate(names)}
+    return Engine(loaded.compile()).run(1200, behaviour="forward_walking")
 
 
 def test_cpg_period_and_amplitude(beetle):
@@ -124,9 +120,6 @@ synapses:
     b = tmp_path / "b.yaml"
     b.write_text(common.format(mod=mod, extra="", x="V.x", y="V.y")
                  .replace("synapses:", "instances:\n  - {id: V, module: vrn}\nsynapses:"))
-    ta = Engine(load(a).compiled).run(60)
-    tb = Engine(load(b).compiled).run(60)
-    na, nb = load(a).compiled, load(b).compiled
-    out_a = ta[:, [na.names[i] for i in na.declared].index("V")]
-    out_b = tb[:, [nb.names[i] for i in nb.declared].index("V.out")]
+    out_a = Engine(load(a).compiled).run(60)["V"]
+    out_b = Engine(load(b).compiled).run(60)["V.out"]
     np.testing.assert_array_equal(out_a, out_b)

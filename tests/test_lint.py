@@ -5,8 +5,8 @@ from pathlib import Path
 import pytest
 
 from netspec.cli import main
-from netspec.lint import lint, mirror
-from netspec.load import load
+from netspec.pipeline import load
+from netspec.views.lint import lint, mirror
 
 ROOT = Path(__file__).resolve().parent.parent
 MODS = ROOT / "networks" / "modules"

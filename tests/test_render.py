@@ -7,8 +7,8 @@ import sys
 import pytest
 
 from netspec.cli import main
-from netspec.load import load
-from netspec.render import RenderOptions, network_dot
+from netspec.pipeline import load
+from netspec.views.render import RenderOptions, network_dot
 
 
 @pytest.fixture(scope="module")

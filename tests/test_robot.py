@@ -10,9 +10,9 @@ import pytest
 
 from netspec.cli import main
 from netspec.diagnostics import NetspecError
-from netspec.load import load
-from netspec.scenes import SCENES, build_scene, uphill_distance
-from netspec.sim import RunConfig, SimulationError, _check_state, simulate_robot
+from netspec.pipeline import load
+from netspec.robot.scenes import SCENES, build_scene, uphill_distance
+from netspec.robot.trial import RunConfig, SimulationError, check_state, simulate_robot
 
 ROOT = Path(__file__).resolve().parent.parent
 NET = ROOT / "networks" / "dung_beetle.yaml"
@@ -153,7 +153,7 @@ def test_unstable_state_is_reported_with_the_time():
     d = mujoco.MjData(m)
     d.qvel[0] = np.nan
     with pytest.raises(SimulationError, match="at t = 1.500 s: non-finite"):
-        _check_state(m, d, 1.5)
+        check_state(m, d, 1.5)
 
 
 def test_forward_and_backward_walking_travel_the_right_way(beetle):

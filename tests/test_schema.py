@@ -7,18 +7,19 @@ import jsonschema
 import pytest
 import yaml
 
+from netspec import neurons
 from netspec.cli import main
-from netspec.spec import json_schema
+from netspec.lang.spec import json_schema
 
 ROOT = Path(__file__).resolve().parent.parent
 SHIPPED = sorted((ROOT / "networks").rglob("*.yaml"))
-SCHEMA = json_schema()
+SCHEMA = json_schema(set(neurons.builtin_names()))
 VALIDATOR = jsonschema.Draft202012Validator(SCHEMA)
 
 
 def test_schema_command_prints_the_schema(capsys):
     assert main(["schema"]) == 0
-    assert json.loads(capsys.readouterr().out) == SCHEMA
+    assert json.loads(capsys.readouterr().out) == json_schema()  # with installed plugins
     jsonschema.Draft202012Validator.check_schema(SCHEMA)
 
 

@@ -7,8 +7,8 @@ import pytest
 
 from netspec.cli import main
 from netspec.engine import Engine
-from netspec.graph import summary
-from netspec.load import load
+from netspec.pipeline import load
+from netspec.views.info import summary
 
 ROOT = Path(__file__).resolve().parent.parent
 SHIPPED = sorted((ROOT / "networks").rglob("*.yaml"))
@@ -26,11 +26,10 @@ def test_shipped_file_checks_and_steps(path, capsys):
     net = loaded.compiled
     behaviours = list(net.behaviours) or [None]
     for b in behaviours:
-        trace = Engine(net, inputs=net.behaviours[b] if b else {}).run(400)
-        assert np.isfinite(trace).all()
-        names = [net.names[i] for i in net.declared]
+        trace = Engine(net).run(400, behaviour=b)
+        assert np.isfinite(trace.to_numpy()).all()
         for m in net.motors:
-            col = trace[:, names.index(m)]
+            col = trace[m]
             lo, hi = -1e9, 1e9
             neuron = loaded.resolved.neuron(m)
             if "clip_lo" in neuron.params:
@@ -40,7 +39,7 @@ def test_shipped_file_checks_and_steps(path, capsys):
 
 def test_dung_beetle_has_the_fig2_structure():
     loaded = load(ROOT / "networks" / "dung_beetle.yaml")
-    info = summary(loaded.resolved, loaded.graph)
+    info = summary(loaded)
     assert info["instances"] == {"so2_cpg": 1, "pcpg": 4, "vrn": 12}
     assert info["inputs"] == ["I1", "I2", "I3", "I4"]
     assert len(info["motors"]) == 18
@@ -64,9 +63,7 @@ def test_backward_walking_reverses_only_the_bc_phase():
     """BC motor signals invert between forward and backward walking; CF ones do not."""
     loaded = load(ROOT / "networks" / "dung_beetle.yaml")
     net = loaded.compiled
-    names = [net.names[i] for i in net.declared]
-    fw = Engine(net, inputs=net.behaviours["forward_walking"]).run(400)[200:]
-    bw = Engine(net, inputs=net.behaviours["backward_walking"]).run(400)[200:]
-    bc, cf = names.index("FL_BC"), names.index("FL_CF")
-    assert np.corrcoef(fw[:, bc], bw[:, bc])[0, 1] < -0.99
-    np.testing.assert_allclose(fw[:, cf], bw[:, cf], atol=1e-12)
+    fw = Engine(net).run(400, behaviour="forward_walking")
+    bw = Engine(net).run(400, behaviour="backward_walking")
+    assert np.corrcoef(fw["FL_BC"][200:], bw["FL_BC"][200:])[0, 1] < -0.99
+    np.testing.assert_allclose(fw["FL_CF"][200:], bw["FL_CF"][200:], atol=1e-12)

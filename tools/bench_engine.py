@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from netspec.engine import Engine  # noqa: E402
-from netspec.load import load  # noqa: E402
+from netspec.pipeline import load  # noqa: E402
 
 NET = ROOT / "networks" / "dung_beetle.yaml"
 
@@ -51,7 +51,7 @@ def naive_stepper(resolved, inputs):
         incoming[idx[s.post]].append((idx[s.pre], s.weight.value))
     bias = [n.bias.value + inputs.get(n.name, 0.0) for n in resolved.neurons]
     kinds = [n.type + ("_clipped" if "clip_lo" in n.params else "") for n in resolved.neurons]
-    params = [{k: v.value for k, v in n.params.items()} for n in resolved.neurons]
+    params = [{k: getattr(v, "value", v) for k, v in n.params.items()} for n in resolved.neurons]
     state = {"o": [n.init.value for n in resolved.neurons],
              "saw": {i: [None, 0, False, p.get("initial_rise_steps", 0.0),
                          p.get("initial_fall_steps", 0.0)]
@@ -121,7 +121,7 @@ def main() -> None:
     for dtype, B in [(np.float64, b) for b in (1, 64, 1024, 16384)] + \
             [(np.float32, b) for b in (1024, 16384)]:
         eng = Engine(net, batch=B, inputs=inputs, dtype=dtype)
-        We = eng._W  # the engine's own matrix: rows = state, columns = state entries used
+        We = eng._W  # the engine's own matrix (private): rows = state, columns = entries used
         src = np.ones((We.shape[1], B), dtype)
         dst = np.empty((We.shape[0], B), dtype)
         inner = max(2, int(20000 / (1 + B / 8)))

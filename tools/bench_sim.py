@@ -24,9 +24,9 @@ sys.path.insert(0, str(ROOT))
 
 import mujoco  # noqa: E402
 
-from netspec.load import load  # noqa: E402
-from netspec.scenes import build_scene  # noqa: E402
-from netspec.sim import RunConfig, simulate_robot  # noqa: E402
+from netspec.pipeline import load  # noqa: E402
+from netspec.robot.scenes import build_scene  # noqa: E402
+from netspec.robot.trial import RunConfig, simulate_robot  # noqa: E402
 
 
 def main() -> None:

@@ -2,9 +2,12 @@
 
   python tools/make_figures.py          # rewrite docs/images/* (runs the robot: ~30 s)
   python tools/make_figures.py --no-runs  # only the diagrams and the network plot
-  python tools/make_figures.py --check  # exit 1 if the committed diagram source is stale
+  python tools/make_figures.py --check  # exit 1 if the diagram source or the schema is stale
+
+It also writes networks/netspec.schema.json (the built-in neuron types' schema, for editors).
 """
 
+import json
 import subprocess
 import sys
 import tempfile
@@ -13,10 +16,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from netspec.load import load  # noqa: E402
-from netspec.render import network_dot, render  # noqa: E402
+from netspec.pipeline import load  # noqa: E402
+from netspec.views.render import network_dot, render  # noqa: E402
 
 IMAGES = ROOT / "docs" / "images"
+SCHEMA = ROOT / "networks" / "netspec.schema.json"
 NETWORK = ROOT / "networks" / "dung_beetle.yaml"
 DIAGRAM_DOT = IMAGES / "dung_beetle.dot"
 
@@ -26,18 +30,27 @@ def diagram_source() -> str:
     return network_dot(load(NETWORK.relative_to(ROOT)).resolved)
 
 
+def schema_text() -> str:
+    from netspec import neurons
+    from netspec.lang.spec import json_schema
+    return json.dumps(json_schema(set(neurons.builtin_names())), indent=2) + "\n"
+
+
 def main() -> int:
     import os
     os.chdir(ROOT)
     if "--check" in sys.argv:
-        fresh = diagram_source()
-        if DIAGRAM_DOT.read_text() != fresh:
-            print(f"{DIAGRAM_DOT.relative_to(ROOT)} is stale: run python tools/make_figures.py")
-            return 1
-        print("figures up to date")
-        return 0
+        stale = [path for path, fresh in ((DIAGRAM_DOT, diagram_source()),
+                                          (SCHEMA, schema_text()))
+                 if path.read_text() != fresh]
+        for path in stale:
+            print(f"{path.relative_to(ROOT)} is stale: run python tools/make_figures.py")
+        if not stale:
+            print("figures up to date")
+        return 1 if stale else 0
     dot = diagram_source()
     DIAGRAM_DOT.write_text(dot)
+    SCHEMA.write_text(schema_text())
     for suffix in ("svg", "png"):
         render(dot, IMAGES / f"dung_beetle.{suffix}")
     with tempfile.TemporaryDirectory() as tmp:

@@ -33,8 +33,8 @@ SLOPES = (0, 5, 10, 15, 20, 25)
 
 
 def trial(job):
-    from netspec.load import load
-    from netspec.sim import RunConfig, simulate_robot
+    from netspec.pipeline import load
+    from netspec.robot.trial import RunConfig, simulate_robot
     behaviour, scene, slope, duration, seed = job
     result = simulate_robot(load(NET), RunConfig(behaviour=behaviour, scene=scene,
                                                  slope_deg=slope, duration_s=duration,

@@ -1,4 +1,4 @@
-"""Adapter: the network's robot binding checked against a compiled MuJoCo model.
+"""Binding: the network's robot binding checked against a compiled MuJoCo model.
 
 Contract: `bind(robot, compiled, model)` returns a frozen `Binding` of index arrays (which
 actuator each motor neuron drives, the affine map from the output range [-1, 1] to radians,
@@ -15,9 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .compile import CompiledNetwork
-from .diagnostics import Collector, did_you_mean
-from .resolve import RobotMap
+from ..diagnostics import Collector, did_you_mean
+from ..engine import CompiledNetwork
+from ..ir import RobotMap
 
 
 @dataclass(frozen=True)
@@ -32,7 +32,7 @@ class SignalSlot:
 @dataclass(frozen=True)
 class Binding:
     motor_names: tuple[str, ...]       # motor neurons, in actuator order
-    motor_index: np.ndarray            # engine output index of each, in actuator order
+    motor_index: np.ndarray            # index in the engine's outputs of each, actuator order
     ctrl_offset: np.ndarray            # ctrl = offset + scale * M (radians)
     ctrl_scale: np.ndarray
     joint_names: tuple[str, ...]       # the joint each actuator drives

@@ -1,6 +1,6 @@
 """Lint: warnings for networks that are valid but likely wrong.
 
-Contract: `lint(loaded)` takes a fully loaded (valid) network and returns `Diagnostic`s of
+Contract: `lint(network)` takes a loaded (valid) `Network` and returns `Diagnostic`s of
 severity "warning" (and "note" for facts worth knowing, such as an oscillator's period). It
 never raises for a valid network and never changes what `check` reports. Checks:
 
@@ -13,8 +13,11 @@ never raises for a valid network and never changes what `check` reports. Checks:
   oscillator-period    (note) the period such a loop has when run alone
   threshold-unreached  a threshold_sawtooth whose input never crosses its threshold (the PCPG
                        pitfall: a threshold above the amplitude of the signal feeding it)
+  tau-below-step       a leaky_tanh whose tau is shorter than the network step
   mirror-asymmetry     left/right mirrored neurons (FL_x / FR_x, *_L / *_R, left / right)
                        whose incoming weights or biases differ
+The last-but-one two come from the neuron types themselves (`NeuronType.lint`): a plugin type
+adds its own checks the same way.
 """
 
 from __future__ import annotations
@@ -24,18 +27,19 @@ import re
 import networkx as nx
 import numpy as np
 
-from . import expr
-from .diagnostics import Diagnostic
-from .engine import Engine
-from .load import Loaded
+from .. import neurons
+from ..diagnostics import Diagnostic
+from ..engine import Engine
+from ..pipeline import Network
 
 SIM_STEPS = 600
 
 
-def lint(loaded: Loaded) -> list[Diagnostic]:
-    net, g, comp = loaded.resolved, loaded.graph.graph, loaded.compiled
+def lint(network: Network) -> list[Diagnostic]:
+    net, g, comp = network.resolved, network.graph.graph, network.compile()
     out: list[Diagnostic] = []
     top_inst = {i.path: i for i in net.instances}
+    spec = network.spec
 
     def where(neuron):
         """Point at the neuron, or at the top-level instance that holds it."""
@@ -48,8 +52,8 @@ def lint(loaded: Loaded) -> list[Diagnostic]:
         out.append(Diagnostic(code, msg, span, hint=hint, severity=severity))
 
     # reachability (a module file's ports are connected by whoever instantiates it) ----------
-    ports_in = set(getattr(loaded.spec, "inputs", {}).values()) if net.is_module else set()
-    ports_out = set(getattr(loaded.spec, "outputs", {}).values()) if net.is_module else set()
+    ports_in = set(getattr(spec, "inputs", {}).values()) if net.is_module else set()
+    ports_out = set(getattr(spec, "outputs", {}).values()) if net.is_module else set()
     for n in net.neurons:
         if (g.in_degree(n.name) == 0 and n.role != "input" and n.bias.value == 0
                 and n.name not in ports_in):
@@ -71,62 +75,49 @@ def lint(loaded: Loaded) -> list[Diagnostic]:
                  "oscillator", where(n))
 
     # parameters and modules ----------------------------------------------------------------
-    used: set[str] = set()
-    for n in net.neurons:
-        for v in (n.bias, n.init, *n.params.values()):
-            used |= expr.free_params(v.ir)
-    for s in net.synapses:
-        used |= expr.free_params(s.weight.ir)
     for p in net.parameters:
-        used |= expr.free_params(p.definition)
-    raw_values = []  # numbers used outside the neurons: switch thresholds, binding ranges
-    spec = loaded.spec
-    for sw in getattr(spec, "switches", []):
-        raw_values += [sw.above, sw.below]
-    robot = getattr(spec, "robot", None)
-    if robot is not None:
-        raw_values += [v for m in robot.motors.values() for v in m.range_deg]
-        raw_values += [s.lowpass for s in robot.signals.values()]
-    for inst in spec.instances:
-        raw_values += list(inst.parameters.values())
-    for raw in raw_values:
-        if isinstance(raw, str):
-            used |= expr.free_params(expr.parse(raw))
-    for p in net.parameters:
-        if p.name not in used:
+        if p.name not in net.used_parameters:
             warn("unused-parameter", f"parameter {p.name!r} is not used", p.span)
-    instantiated = {i.module for i in loaded.spec.instances}
-    for name in loaded.spec.modules:
+    instantiated = {i.module for i in spec.instances}
+    for name in spec.modules:
         if name not in instantiated:
             warn("unused-module", f"module {name!r} is declared but never instantiated",
-                 loaded.node.key_at(("modules", name)))
+                 network.node.key_at(("modules", name)))
 
-    # oscillators run alone -----------------------------------------------------------------
-    index = comp.index
+    _oscillators(network, warn, where)
+    _type_checks(network, comp, warn, where, bool(ports_in))
+    _mirrors(net, warn, where)
+    return out
+
+
+def _oscillators(network: Network, warn, where) -> None:
+    """2-neuron loops of stateless neurons, run alone: a period note or a no-oscillation."""
+    net, g, comp = network.resolved, network.graph.graph, network.compile()
     for comp_nodes in nx.strongly_connected_components(g):
         if len(comp_nodes) != 2:
             continue
-        names = sorted(comp_nodes, key=lambda m: index[m])
-        neurons = [net.neuron(m) for m in names]
-        if any(n.type not in ("tanh", "linear") or "clip_lo" in n.params for n in neurons):
+        names = sorted(comp_nodes, key=lambda m: comp.row[m])
+        members = [net.neuron(m) for m in names]
+        types = [neurons.get(n.type) for n in members]
+        if any(not t.stateless or "clip_lo" in n.params for t, n in zip(types, members)):
             continue
-        k = [index[m] for m in names]
+        k = [comp.row[m] for m in names]
         W = comp.W[np.ix_(k, k)]
         b = comp.W[k, comp.n]
         o = comp.init[k].copy()
         if not o.any():
             o[0] = 0.1  # a kick: a loop started at rest stays at rest
-        tanh = [n.type == "tanh" for n in neurons]
+        params = [{key: v.value for key, v in n.params.items()} for n in members]
         xs = np.empty(3000)
         for t in range(3000):
             a = W @ o + b
-            o = np.where(tanh, np.tanh(a), a)
+            o = np.array([float(types[i].steady(a[i:i + 1], params[i])[0]) for i in range(2)])
             if not np.isfinite(o).all() or np.abs(o).max() > 1e6:
                 break
             xs[t] = o[0]
         else:
             tail = xs[2000:]
-            span = where(neurons[0])
+            span = where(members[0])
             label = " and ".join(names)
             if tail.max() - tail.min() < 1e-3:
                 warn("no-oscillation", f"{label} form a loop but do not oscillate: run alone "
@@ -144,32 +135,37 @@ def lint(loaded: Loaded) -> list[Diagnostic]:
                          f"{period:.1f} steps{secs}, amplitude "
                          f"{(tail.max() - tail.min()) / 2:.3f}", span, severity="note")
 
-    # thresholds against the signals that feed them -----------------------------------------------
-    s0, s1 = comp.groups["threshold_sawtooth"]
-    if s1 > s0 and not comp.levels and not ports_in:
+
+def _type_checks(network: Network, comp, warn, where, open_ports: bool) -> None:
+    """Each neuron type's own lint hook, given the neuron's activation over a default run
+    (e.g. a PCPG threshold its input never crosses: controller.md's pitfall)."""
+    net = network.resolved
+    checked = [n for n in net.neurons
+               if type(neurons.get(n.type)).lint is not neurons.NeuronType.lint]
+    if not checked:
+        return
+    activation = None
+    if not comp.levels and not open_ports:
         behaviour = comp.behaviours.get(comp.default_behaviour or "", {})
-        trace = Engine(comp, inputs=behaviour).run(SIM_STEPS)
-        engine_order = np.empty_like(trace)
-        engine_order[:, list(comp.declared)] = trace
+        trace = Engine(comp).run(SIM_STEPS, inputs=behaviour)
+        layout = trace.columns(comp.layout)  # outputs in row order
         ext = np.zeros(comp.n)
         for name, v in behaviour.items():
-            ext[index[name]] += v
-        state = np.hstack([engine_order[:-1], np.ones((SIM_STEPS, 1))])
-        act = state @ comp.W[s0:s1].T + ext[s0:s1]
-        for k in range(s1 - s0):
-            n = net.neuron(comp.names[s0 + k])
-            th = comp.threshold[k]
-            p = act[SIM_STEPS // 3:, k]
-            if p.max() < th:
-                warn("threshold-unreached", f"{n.name!r} never fires: its input peaks at "
-                     f"{p.max():.3f}, below its threshold {th:g}", where(n),
-                     hint="lower the threshold or raise the input's amplitude "
-                          "(controller.md section 2: keep amplitude > threshold)")
-            elif p.min() >= th:
-                warn("threshold-unreached", f"{n.name!r} never falls below its threshold {th:g} "
-                     f"(input stays >= {p.min():.3f})", where(n))
+            ext[comp.row[name]] += v
+        state = np.hstack([layout[:-1], np.ones((SIM_STEPS, 1))])
+        activation = state @ comp.W[:comp.n].T + ext
+    dt = 1.0 / net.rate_hz
+    for n in checked:
+        act = None if activation is None else activation[SIM_STEPS // 3:, comp.row[n.name]]
+        params = {k: (v.value if hasattr(v, "value") else v) for k, v in n.params.items()}
+        found = neurons.get(n.type).lint(params, act, dt)
+        if found is not None:
+            code, message, hint = found
+            warn(code, f"{n.name!r} {message}", where(n), hint=hint)
 
-    # left/right mirrors ----------------------------------------------------------------------
+
+def _mirrors(net, warn, where) -> None:
+    """Left/right mirrored neurons whose incoming weights or biases differ."""
     names = {n.name for n in net.neurons}
     incoming: dict[str, list[float]] = {n: [] for n in names}
     for s in net.synapses:
@@ -184,7 +180,6 @@ def lint(loaded: Loaded) -> list[Diagnostic]:
             warn("mirror-asymmetry", f"{twin!r} and its mirror {n.name!r} differ: incoming "
                  f"weights {b} vs {a}, bias {other.bias.value:g} vs {n.bias.value:g}",
                  where(other), hint="intended? left and right legs usually mirror each other")
-    return out
 
 
 def mirror(name: str) -> str | None:

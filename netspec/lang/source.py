@@ -22,7 +22,7 @@ from typing import Any, Union
 
 import yaml
 
-from .diagnostics import Diagnostic, NetspecError, SourceSpan
+from ..diagnostics import Diagnostic, NetspecError, SourceSpan
 
 MAX_BYTES = 2_000_000
 MAX_NODES = 200_000

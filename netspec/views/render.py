@@ -19,9 +19,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .diagnostics import Diagnostic, NetspecError
-from .outputs import atomic_write
-from .resolve import ResolvedNetwork
+from .. import neurons
+from ..artifacts import atomic_write
+from ..diagnostics import Diagnostic, NetspecError
+from ..ir import ResolvedNetwork
 
 EXC, INH, MUTED = "#b2182b", "#2166ac", "#c8c8c8"
 FILL = {"input": "#fde0c5", "hidden": "#e6f0d8", "motor": "#dbe7f5", None: "#f2f2f2"}
@@ -40,8 +41,15 @@ class RenderOptions:
     extra_edges: list[tuple[str, str, float, str]] = field(default_factory=list)  # removed ones
 
 
+def _esc(text: str) -> str:
+    """Text from the network inside a DOT string: quotes and backslashes escaped, line breaks
+    and control characters dropped, so it can neither end the string nor inject attributes."""
+    text = "".join(c if c.isprintable() else " " for c in text)
+    return text.replace("\\", "\\\\").replace('"', '\\"')
+
+
 def _q(name: str) -> str:
-    return '"' + name.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return '"' + _esc(name) + '"'
 
 
 def _fmt(w: float) -> str:
@@ -109,12 +117,13 @@ def network_dot(net: ResolvedNetwork, options: RenderOptions | None = None) -> s
         return opt.active is not None and name not in opt.active
 
     def neuron_node(n, indent: str) -> str:
-        label = n.name.rsplit(".", 1)[-1] if n.instance else n.name
+        label = _esc(n.name.rsplit(".", 1)[-1] if n.instance else n.name)
         if n.role == "motor" and n.doc:
-            label = f"{n.name}\\n{n.doc}"
+            label = f"{_esc(n.name)}\\n{_esc(n.doc)}"
         shape = {"input": "box", "motor": "box"}.get(n.role, "ellipse")
-        if n.type == "threshold_sawtooth":
-            shape = "hexagon"
+        type_shape = neurons.get(n.type).shape
+        if type_shape != "ellipse":
+            shape = type_shape
         fill = FILL.get(n.role, FILL[None]) if not n.instance else "white"
         colour_ = opt.highlight_nodes.get(n.name)
         attrs = f'label="{label}", shape={shape}, fillcolor="{fill}"'
@@ -264,12 +273,11 @@ def _legend(behaviour: bool) -> list[str]:
     return rows
 
 
-def active_neurons(net, compiled, inputs: dict[str, float], steps: int = 200) -> set[str]:
+def active_neurons(compiled, inputs: dict[str, float], steps: int = 200) -> set[str]:
     """Neurons whose output is not identically zero when the network runs with `inputs`."""
-    from .engine import Engine
-    trace = Engine(compiled, inputs=inputs).run(steps)
-    names = [compiled.names[i] for i in compiled.declared]
-    return {n for k, n in enumerate(names) if abs(trace[:, k]).max() > 1e-9}
+    from ..engine import Engine
+    trace = Engine(compiled).run(steps, inputs=inputs)
+    return {n for n in trace.names if abs(trace[n]).max() > 1e-9}
 
 
 def render(dot_text: str, path: str | Path) -> Path:

@@ -1,22 +1,22 @@
-"""Plots of a robot run, in the manner of the paper's figures (matplotlib, Agg backend).
+"""Plots (matplotlib, imported late, with the Agg backend).
 
-  trajectory.png   body (and ball) path seen from above (Fig. 6)
-  joints.png       joint angles of every leg and the gait diagram, stance shaded (Figs. 8-9)
-  inclination.png  body inclination BS with the behaviour switches marked, and the ball's
-                   progress up the ramp (Fig. 10; ball scenes)
+  plot_traces      the traces figure of `simulate --plot` (one panel per module)
+  plot_run         a robot run, in the manner of the paper's figures:
+    trajectory.png   body (and ball) path seen from above (Fig. 6)
+    joints.png       joint angles of every leg and the gait diagram, stance shaded (Figs. 8-9)
+    inclination.png  body inclination BS with the behaviour switches marked, and the ball's
+                     progress up the ramp (Fig. 10; ball scenes)
 """
 
 from __future__ import annotations
 
-import math
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from .outputs import atomic_write
-
-LEG_NAMES = {  # labels for the beetle's legs; other robots' legs show their names alone"FL": "front left", "ML": "middle left", "HL": "hind left", "FR": "front right",
-             "MR": "middle right", "HR": "hind right"}
+from ..artifacts import atomic_write
+from ..robot.metrics import euler
 
 
 def _plt():
@@ -24,6 +24,45 @@ def _plt():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     return plt
+
+
+def plot_traces(path: str | Path, trace: np.ndarray, names: Sequence[str],
+                panels: dict[str, list[str]], rate_hz: float, title: str) -> Path:
+    """One panel per group of neurons (e.g. per module), outputs against step and time."""
+    plt = _plt()
+    col = {n: i for i, n in enumerate(names)}
+    steps = np.arange(trace.shape[0])
+    fig, axes = plt.subplots(len(panels), 1, figsize=(10, 2.4 * len(panels) + 0.6),
+                             sharex=True, squeeze=False)
+    for ax, (label, members) in zip(axes[:, 0], panels.items()):
+        for m in members:
+            ax.plot(steps, trace[:, col[m]], lw=1.4, label=m)
+        ax.set_ylabel(label)
+        ax.set_ylim(-1.1, 1.1) if np.nanmax(np.abs(trace[:, [col[m] for m in members]])) <= 1.05 \
+            else None
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper right", fontsize=8, ncol=min(4, len(members)))
+    bottom = axes[-1, 0]
+    bottom.set_xlabel(f"network step (rate {rate_hz:g} Hz)")
+    secax = axes[0, 0].secondary_xaxis("top", functions=(lambda s: s / rate_hz,
+                                                     lambda t: t * rate_hz))
+    secax.set_xlabel("time (s)")
+    fig.suptitle(title)
+    fig.tight_layout()
+
+    def write(fh):
+        fig.savefig(fh, format="png", dpi=110)
+
+    out = atomic_write(path, write, mode="wb")
+    plt.close(fig)
+    return out
+
+
+# labels for the beetle's legs; other robots' legs show their names alone
+LEG_NAMES = {"FL": "front left", "ML": "middle left", "HL": "hind left", "FR": "front right",
+             "MR": "middle right", "HR": "hind right"}
+
+
 
 
 def _save(fig, path: Path) -> Path:
@@ -126,7 +165,7 @@ def _inclination(path, s, col, result, title):
     plt = _plt()
     t = s[:, col["t"]]
     fig, ax = plt.subplots(figsize=(10, 4.5))
-    pitch = np.array([_pitch(q) for q in s[:, col["qw"]:col["qz"] + 1]])
+    pitch = np.array([euler(q)[1] for q in s[:, col["qw"]:col["qz"] + 1]])
     ax.plot(t, pitch, color="#bbbbbb", lw=0.8, label="body pitch (deg)")
     bs = [c for c in col if c.startswith("signal_")]
     for name in bs:
@@ -139,7 +178,7 @@ def _inclination(path, s, col, result, title):
     ax.set_ylabel("inclination (deg, nose down +)")
     ax.grid(alpha=0.3)
     if result.scene.ramp_foot_x is not None:
-        from .scenes import uphill_distance
+        from ..robot.scenes import uphill_distance
         up = [uphill_distance(result.scene, b) for b in
               s[:, [col["ball_x"], col["ball_y"], col["ball_z"]]]]
         ax2 = ax.twinx()
@@ -150,8 +189,3 @@ def _inclination(path, s, col, result, title):
     ax.set_title(f"{title}: body inclination and behaviour switches", fontsize=10)
     fig.tight_layout()
     return _save(fig, path)
-
-
-def _pitch(q) -> float:
-    w, x, y, z = q
-    return math.degrees(math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x)))))

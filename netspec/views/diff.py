@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .resolve import ResolvedNetwork
+from ..ir import ResolvedNetwork
 
 ADDED, REMOVED, CHANGED = "#1a9850", "#d73027", "#f46d43"
 TOL = 1e-12
@@ -78,9 +78,11 @@ def diff_networks(a: ResolvedNetwork, b: ResolvedNetwork) -> list[Change]:
             if _differs(vx, vy):
                 parts.append(f"{what} {vx:g} -> {vy:g}")
         for key in sorted(x.params.keys() | y.params.keys()):
-            vx = x.params[key].value if key in x.params else None
-            vy = y.params[key].value if key in y.params else None
-            if vx is None or vy is None or _differs(vx, vy):
+            vx, vy = _param(x, key), _param(y, key)
+            if isinstance(vx, str) or isinstance(vy, str):
+                if vx != vy:
+                    parts.append(f"{key} {vx or '(none)'} -> {vy or '(none)'}")
+            elif vx is None or vy is None or _differs(vx, vy):
                 parts.append(f"{key} {_g(vx)} -> {_g(vy)}")
         if x.role != y.role:
             parts.append(f"role {x.role} -> {y.role}")
@@ -110,6 +112,12 @@ def diff_networks(a: ResolvedNetwork, b: ResolvedNetwork) -> list[Change]:
     order = {"network": 0, "parameter": 1, "instance": 2, "neuron": 3, "synapse": 4,
              "behaviour": 5}
     return sorted(changes, key=lambda c: (order[c.kind], c.name, c.op))
+
+
+def _param(neuron, key):
+    """A neuron field's value: a float, a choice's string, or None when absent."""
+    v = neuron.params.get(key)
+    return v if v is None or isinstance(v, str) else v.value
 
 
 def _g(v) -> str:

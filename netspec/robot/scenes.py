@@ -11,8 +11,8 @@ frozen `SceneInfo` (where the ramp is, whether there is a ball). Scene names:
               robot meets the slope on the way, as in the paper's Fig. 10
 
 The ramp is a tilted box 4 m long and 6 m wide (wide enough that a curving path cannot go round
-it) whose top face meets the floor along a line. Only this module, the adapter and the run loop
-import mujoco.
+it) whose top face meets the floor along a line. mujoco is imported inside the functions, so
+importing this module is cheap.
 
 Model conventions (what makes a model folder runnable; docs/running.md): one free joint carries
 the robot's root body; every foot is a geom `<leg>_foot` with a contact sensor `<leg>_ground`

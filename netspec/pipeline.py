@@ -1,0 +1,118 @@
+"""The pipeline in one call: text -> source -> spec -> resolve -> graph, as a `Network`.
+
+`load(path)` and `loads(text)` return a `Network` holding each stage's product (the source
+tree, the spec, the resolved `ir` network and its graph); `Network.compile()` gives the arrays
+the engine steps. Either raises `NetworkError` with every problem of the first stage that
+failed (later stages never see broken input). `params` overrides are applied as new parameter
+defaults, so everything downstream uses them. `load_overlay` reads a `netspec tune` overlay.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .diagnostics import Diagnostic, NetspecError, did_you_mean
+from .engine import CompiledNetwork, compile_network
+from .expr import Expr
+from .ir import ResolvedNetwork
+from .lang.graph import NetworkGraph, build_graph
+from .lang.parse import parse_document
+from .lang.resolve import resolve
+from .lang.source import Node, load_file, load_text
+from .lang.spec import ModuleSpec, NetworkSpec
+
+
+@dataclass(frozen=True)
+class Network:
+    """A checked network (or module) file. `compile()` gives what an `Engine` steps."""
+
+    path: str
+    node: Node
+    spec: NetworkSpec | ModuleSpec
+    resolved: ResolvedNetwork
+    graph: NetworkGraph
+    _compiled: list = field(default_factory=list, repr=False, compare=False)
+
+    @property
+    def name(self) -> str:
+        return self.resolved.name
+
+    @property
+    def rate_hz(self) -> float:
+        return self.resolved.rate_hz
+
+    @property
+    def neurons(self) -> tuple[str, ...]:
+        """Every primitive neuron's name, in the file's order (dotted inside instances)."""
+        return tuple(n.name for n in self.resolved.neurons)
+
+    @property
+    def parameters(self) -> dict[str, float]:
+        return {p.name: p.value for p in self.resolved.parameters}
+
+    @property
+    def behaviours(self) -> dict[str, dict[str, float]]:
+        return {k: dict(v) for k, v in self.resolved.behaviours.items()}
+
+    @property
+    def default_behaviour(self) -> str | None:
+        return self.resolved.default_behaviour
+
+    def compile(self) -> CompiledNetwork:
+        """The frozen arrays of this network (compiled once, then shared: they are read-only)."""
+        if not self._compiled:
+            self._compiled.append(compile_network(self.resolved))
+        return self._compiled[0]
+
+    @property
+    def compiled(self) -> CompiledNetwork:
+        return self.compile()
+
+
+def _pipeline(node: Node, file: str, params: Mapping[str, float] | None) -> Network:
+    spec = parse_document(node)
+    if params:
+        unknown = [k for k in params if k not in spec.parameters]
+        if unknown:
+            raise NetspecError([Diagnostic(
+                "unknown-parameter", f"--param {k}: the network has no parameter {k!r}",
+                None, hint=did_you_mean(k, spec.parameters) or "it declares no parameters")
+                for k in unknown])
+        merged = dict(spec.parameters)
+        merged.update({k: Expr.of(float(v)) for k, v in params.items()})
+        spec = spec.model_copy(update={"parameters": merged})
+    resolved = resolve(spec, node, file)
+    return Network(file, node, spec, resolved, build_graph(resolved))
+
+
+def load(path: str | Path, params: Mapping[str, float] | None = None) -> Network:
+    """Load and check a network (or module) file; `params` override parameter values."""
+    return _pipeline(load_file(path), str(path), params)
+
+
+def loads(text: str, name: str = "<string>", params: Mapping[str, float] | None = None
+          ) -> Network:
+    """Load and check network text; `name` stands for the file in diagnostics, and module
+    files are found relative to its folder (the current directory for a bare name)."""
+    return _pipeline(load_text(text, name), name, params)
+
+
+def load_overlay(path: str) -> dict[str, float]:
+    """Parameter values from an overlay file written by `netspec tune`."""
+    node = load_file(path)
+    data = node.plain()
+    if not isinstance(data, dict) or not isinstance(data.get("parameters"), dict):
+        raise NetspecError([Diagnostic("bad-overlay", "an overlay is a mapping with "
+                                       "'parameters: {NAME: value}'", node.span)])
+    out = {}
+    for key, value in data["parameters"].items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise NetspecError([Diagnostic("bad-overlay", f"overlay parameter {key!r}: expected "
+                                           "a number", node.at(("parameters", key))[0])])
+        out[key] = float(value)
+    return out
+
+
+__all__ = ["Network", "load", "load_overlay", "loads"]

@@ -1,0 +1,168 @@
+"""`netspec run`: one closed-loop trial, its files, video and viewer.
+
+Contract: `run(RunRequest) -> RunOutcome` loads the network (with the overlay and parameter
+overrides), checks every setting before anything is built, runs the trial and writes into a
+fresh directory (built as DIR.partial, renamed to DIR when complete): metrics.json,
+timeseries.csv (one row per network step; angles in degrees), trajectory.png, joints.png,
+inclination.png (ball scenes), manifest.json, and the video if asked for. `RunRequest`'s
+defaults are the command's defaults (the CLI reads them from here). It prints nothing; the
+CLI prints `summary(outcome)`.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from datetime import datetime
+from pathlib import Path
+
+import numpy as np
+
+from .artifacts import atomic_write, manifest, write_json
+from .diagnostics import Diagnostic, NetspecError
+
+DEFAULT_NETWORK = "networks/dung_beetle.yaml"
+
+
+@dataclass(frozen=True)
+class RunRequest:
+    file: str = DEFAULT_NETWORK
+    behaviour: str | None = None         # None: the network's default_behaviour
+    scene: str = "flat"
+    slope_deg: float = 15.0
+    duration_s: float = 120.0
+    seed: int = 0
+    out: str | None = None               # None: runs/<time>-<behaviour>-<scene>-seed<K>
+    video: str | None = None
+    viewer: bool = False
+    params: dict[str, float] = field(default_factory=dict)
+    overlay: str | None = None
+
+
+@dataclass(frozen=True)
+class RunOutcome:
+    request: RunRequest
+    behaviour: str
+    out: Path
+    metrics: dict
+    wall_s: float
+    files: tuple[str, ...]
+
+
+def _checked(request: RunRequest):
+    """Load the network and check every setting; nothing is written yet."""
+    from .pipeline import load, load_overlay
+    from .robot.trial import Controller, RunConfig, check_config
+    params = load_overlay(request.overlay) if request.overlay else {}
+    params.update(request.params)
+    if not Path(request.file).exists() and request.file == DEFAULT_NETWORK:
+        raise NetspecError([Diagnostic("file-not-found", f"no {request.file} here", None,
+                                       hint="run from the netspec checkout, or name a network "
+                                            "file")])
+    network = load(request.file, params or None)
+    ctl = Controller.of(network)
+    behaviour = request.behaviour or network.default_behaviour or ""
+    cfg = RunConfig(behaviour=behaviour, scene=request.scene, slope_deg=request.slope_deg,
+                    duration_s=request.duration_s, seed=request.seed)
+    check_config(ctl, cfg)
+    stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
+    out = Path(request.out or f"runs/{stamp}-{behaviour}-{request.scene}-seed{request.seed}")
+    if out.exists() and any(out.iterdir()):
+        raise NetspecError([Diagnostic("output-exists", f"--out {out}: the directory exists and "
+                                       "is not empty; runs write into a fresh directory", None)])
+    if request.video and not request.video.endswith(".mp4"):
+        raise NetspecError([Diagnostic("bad-format", f"--video {request.video}: expected a .mp4 "
+                                       "file name", None)])
+    if request.viewer and not os.environ.get("DISPLAY") and sys.platform.startswith("linux"):
+        raise NetspecError([Diagnostic("no-display", "--viewer needs a display (DISPLAY is not "
+                                       "set)", None, hint="use --video OUT.mp4 instead")])
+    return network, ctl, cfg, out
+
+
+def run(request: RunRequest, progress: Callable[[float], None] | None = None) -> RunOutcome:
+    network, ctl, cfg, out = _checked(request)
+    if request.video and "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
+        os.environ["MUJOCO_GL"] = "egl"  # must be set before mujoco is imported
+    from .robot.trial import SimulationError, simulate_robot
+    from .robot.video import Video, Viewer
+    partial = out.with_name(out.name + ".partial")
+    shutil.rmtree(partial, ignore_errors=True)
+    partial.mkdir(parents=True)
+    video = Video(request.video, partial) if request.video else None
+    viewer = Viewer() if request.viewer else None
+    callbacks = [c for c in (video, viewer) if c is not None]
+    if callbacks:
+        cfg.frame_callback = lambda m, d: [c.frame(m, d) for c in callbacks]
+    cfg.progress = progress
+    started = time.perf_counter()
+    try:
+        result = simulate_robot(ctl, cfg)
+    except SimulationError as exc:
+        shutil.rmtree(partial, ignore_errors=True)
+        raise NetspecError([Diagnostic("simulation-unstable", str(exc), None,
+                                       hint="nothing was written; check the model and the "
+                                            "binding ranges")]) from None
+    finally:
+        for c in callbacks:
+            c.close()
+    wall = time.perf_counter() - started
+    title = f"{network.name}: {cfg.behaviour}, scene {cfg.scene}" + (
+        f" {result.metrics['slope_deg']:g} deg" if result.scene.ramp_foot_x is not None else "") \
+        + f", seed {cfg.seed}"
+    write_json(partial / "metrics.json", result.metrics)
+    write_series(partial / "timeseries.csv", result)
+    from .views.plots import plot_run
+    files = ["metrics.json", "timeseries.csv"] + plot_run(partial, result, title)
+    if video:
+        files.append(video.finish(out))
+    import mujoco
+    write_json(partial / "manifest.json", manifest(
+        request.file, command="run", behaviour=cfg.behaviour, scene=cfg.scene,
+        slope_deg=request.slope_deg, duration_s=cfg.duration_s, seed=cfg.seed,
+        parameters=network.parameters, overlay=request.overlay, mujoco=mujoco.__version__,
+        model_dir=ctl.robot.model_dir, wall_time_s=round(wall, 3),
+        real_time_factor=round(cfg.duration_s / wall, 1), files=files + ["manifest.json"]))
+    if out.exists():
+        out.rmdir()
+    partial.rename(out)
+    return RunOutcome(request, cfg.behaviour, out, result.metrics, wall, tuple(files))
+
+
+def summary(outcome: RunOutcome) -> str:
+    """The lines `netspec run` prints."""
+    m, r = outcome.metrics, outcome.request
+    lines = [f"{outcome.behaviour} on {r.scene}, seed {r.seed}: travelled "
+             f"{m['distance_x_m']:+.3f} m in {m['duration_s']:g} s "
+             f"({m['speed_m_s'] * 1000:+.1f} mm/s), max lateral "
+             f"{m['lateral_deviation_max_m'] * 100:.1f} cm, fell: {m['fell']}"]
+    if m["ball_displacement_m"] is not None:
+        lines.append(f"  ball pushed {m['ball_displacement_m']:.3f} m, up the ramp "
+                     f"{m['ball_uphill_m']:.3f} m; switches: "
+                     + (", ".join(f"{s['from']} -> {s['to']} at {s['time_s']:.1f} s"
+                                  for s in m["behaviour_switches"]) or "none"))
+    lines.append(f"  success: {m['success']}   ({outcome.wall_s:.1f} s wall, "
+                 f"{r.duration_s / outcome.wall_s:.0f}x real time) -> {outcome.out}/")
+    return "\n".join(lines)
+
+
+def write_series(path: Path, result) -> None:
+    """timeseries.csv: the trial's columns, joint angles and commands in degrees."""
+    cols = result.columns
+    data = result.series.copy()
+    names = []
+    for i, c in enumerate(cols):
+        if c.startswith("angle_") or c.startswith("cmd_"):
+            data[:, i] = np.degrees(data[:, i])
+            head, _, joint = c.partition("_")
+            names.append(f"{head}_deg_{joint}")
+        else:
+            names.append(c)
+
+    def write(fh):
+        fh.write(",".join(names) + "\n")
+        np.savetxt(fh, data, delimiter=",", fmt="%.9g")
+    atomic_write(path, write)
