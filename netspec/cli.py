@@ -411,6 +411,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    from . import neurons
+    for problem in neurons.plugin_errors():  # a broken plugin is reported, never fatal
+        print(f"netspec: warning: {problem}", file=sys.stderr)
     try:
         return args.handler(args)
     except NetspecError as exc:

@@ -11,8 +11,8 @@ from netspec import neurons
 from netspec.engine import Engine
 from netspec.pipeline import load
 
-# every registered type, and the clipped variant of linear
-TYPES = sorted(set(neurons.names()) - {"softsign"}) + ["linear_clipped"]
+# every built-in type (plugins are tested by their authors), and linear's clipped variant
+TYPES = sorted(neurons.builtin_names()) + ["linear_clipped"]
 
 
 @st.composite

@@ -24,7 +24,7 @@ from ..diagnostics import (
     did_you_mean,
 )
 from .source import Node
-from .spec import FORMAT_VERSION, NEURON_TYPES, ModuleSpec, NetworkSpec, _Model
+from .spec import FORMAT_VERSION, NEURON_TYPES, ModuleSpec, NetworkSpec, _Model, refresh
 
 _CODE_BY_PYDANTIC = {
     "extra_forbidden": "unknown-key",
@@ -42,6 +42,7 @@ def parse_document(node: Node) -> NetworkSpec | ModuleSpec:
     if not isinstance(node.value, dict):
         raise NetspecError([Diagnostic("wrong-type", "a netspec file is a mapping "
                                        "(starting with 'netspec: 1')", node.span)])
+    refresh()
     model: type[_Model] = ModuleSpec if "module" in node.value else NetworkSpec
     try:
         spec = model.model_validate(node.plain())

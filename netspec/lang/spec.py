@@ -133,6 +133,22 @@ NEURON_TYPES: dict[str, type[_NeuronBase]] = {name: _neuron_model(t)
 Neuron = Annotated[Union[tuple(NEURON_TYPES.values())], Field(discriminator="type")]
 
 
+def refresh() -> None:
+    """Rebuild the neuron union if types were registered since (e.g. by a script's own
+    `@register`); parsing calls this, so every registered type is accepted."""
+    global Neuron
+    current = neurons.types()
+    if tuple(current) == tuple(NEURON_TYPES):
+        return
+    for name, t in current.items():
+        if name not in NEURON_TYPES:
+            NEURON_TYPES[name] = _neuron_model(t)
+    Neuron = Annotated[Union[tuple(NEURON_TYPES.values())], Field(discriminator="type")]
+    for model in (_Body, ModuleDecl, NetworkSpec, ModuleSpec):
+        model.model_fields["neurons"].annotation = list[Neuron]
+        model.model_rebuild(force=True)
+
+
 # --- wiring ----------------------------------------------------------------------------------
 
 class Synapse(_Model):

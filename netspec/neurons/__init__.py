@@ -6,9 +6,11 @@ Contract:
     network, (N, B) for a batch). Everything else has a default (see `NeuronType`);
   * `fields` declares the type's own YAML keys beyond the common `id`, `type`, `bias`, `init`,
     `role` and `doc`; the language stage turns them into the closed schema;
-  * built-in types register themselves when this package is imported; third-party types are
-    found through the entry-point group `netspec.neuron_types` (name = type tag, value =
-    "module:Class") the first time the registry is read (`get`, `names`, `types`);
+  * built-in types register themselves when this package is imported (every module in this
+    folder is a type); third-party types are found through the entry-point group
+    `netspec.neuron_types` (name = type tag, value = "module:Class") the first time the
+    registry is read (`get`, `names`, `types`); netspec declares its own `sigmoid` and
+    `leaky_tanh` there too, the way a plugin does;
   * this package imports numpy and the standard library only (never yaml, pydantic, networkx):
     the engine steps compiled networks with it on a robot's own computer.
 
@@ -220,7 +222,9 @@ def register(cls: type[NeuronType], origin: str = "netspec") -> type[NeuronType]
     name = cls.name
     if not name or not name.isidentifier():
         raise ValueError(f"neuron type {cls.__name__} needs a `name` that is an identifier")
-    if name in _REGISTRY and type(_REGISTRY[name]) is not cls:
+    if name in _REGISTRY:
+        if type(_REGISTRY[name]) is cls:
+            return cls  # netspec's own entry points name types it has registered already
         raise ValueError(f"neuron type {name!r} is registered twice ({_ORIGIN[name]} and "
                          f"{origin})")
     if not cls.compound and cls.forward is NeuronType.forward and \
@@ -274,5 +278,17 @@ def plugin_errors() -> tuple[str, ...]:
     return tuple(_PLUGIN_ERRORS)
 
 
-# built-in types, in the order the docs list them; each file registers its class
-from . import linear, tanh, sigmoid, leaky_tanh, threshold_sawtooth, vrn  # noqa: E402,F401,I001
+def _register_builtins() -> None:
+    """Import every module of this package: each built-in type's file registers its class, so
+    a new built-in type is one new file (and its test)."""
+    import pkgutil
+    for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: _BUILTIN_ORDER.get(
+            m.name, len(_BUILTIN_ORDER))):
+        if not info.name.startswith("_"):
+            importlib.import_module(f"{__name__}.{info.name}")
+
+
+# the order the docs list them in (and `netspec info` counts them in); others follow
+_BUILTIN_ORDER = {name: k for k, name in enumerate(
+    ["linear", "tanh", "sigmoid", "leaky_tanh", "threshold_sawtooth", "vrn"])}
+_register_builtins()
