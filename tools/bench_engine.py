@@ -1,10 +1,11 @@
 """Benchmark the engine side by side with its floors, in one run (not a test).
 
 Prints, for networks/dung_beetle.yaml (N = 118 neurons incl. 4 PCPG sawtooth units):
-  * single-instance Engine.step against a bare `np.dot(W, o, out=a)` of the compiled W;
+  * single-instance Engine.step (which returns the outputs in the file's order: one gather)
+    and Engine.advance (the step alone) against a bare `np.dot(W, o, out=a)` of the compiled W;
   * the same step against a naive per-neuron Python loop (adjacency lists, math.tanh);
-  * batched B = 1, 64, 1024, 16384: instance-steps/s, and the ratio to a bare matmul of the
-    same shape (the engine's own (N+C+1)^2 matrix times an (N+C+1, B) state);
+  * batched B = 1, 64, 1024, 16384 (Engine.advance): instance-steps/s, and the ratio to a bare
+    matmul of the same shape (the engine's own (N+C+1)^2 matrix times an (N+C+1, B) state);
   * load + check + compile time.
 The last line is `ratio_vs_floor=X` (single step / bare dot; target <= 2).
 Usage: python tools/bench_engine.py [--quick]
@@ -104,18 +105,25 @@ def main() -> None:
     a = np.empty_like(o)
     naive = naive_stepper(loaded.resolved, inputs)
     n = 20000 if quick else 50000
-    # interleave the floor and the step so drift affects both alike
-    floor, step = [], []
+    # interleave the floor and the step so drift affects both alike; ratios per repeat
+    floor, step, adv = [], [], []
     for _ in range(reps):
         floor += per_step(lambda: np.dot(W, o, out=a), n, 1)
         step += per_step(engine.step, n, 1)
+        adv += per_step(engine.advance, n, 1)
     slow = per_step(naive, 500 if quick else 2000, max(3, reps // 3))
-    f_med, s_med, n_med = (statistics.median(x) * 1e6 for x in (floor, step, slow))
+    f_med, s_med, a_med, n_med = (statistics.median(x) * 1e6 for x in (floor, step, adv, slow))
+    ratios = sorted(s / f for s, f in zip(step, floor))
+    adv_ratios = sorted(s / f for s, f in zip(adv, floor))
     print("\nsingle instance (median of repeats, us/step):")
     print(f"  bare np.dot(W, o, out=a)      {f_med:8.3f}   (min {min(floor) * 1e6:.3f})")
     print(f"  Engine.step                   {s_med:8.3f}   (min {min(step) * 1e6:.3f})")
+    print(f"  Engine.advance                {a_med:8.3f}   (min {min(adv) * 1e6:.3f})")
     print(f"  naive per-neuron Python loop  {n_med:8.3f}")
-    print(f"  step / floor = {s_med / f_med:.2f}   naive / step = {n_med / s_med:.1f}x faster")
+    print(f"  step / floor = {statistics.median(ratios):.2f} (spread {ratios[0]:.2f}-"
+          f"{ratios[-1]:.2f})   advance / floor = {statistics.median(adv_ratios):.2f} "
+          f"({adv_ratios[0]:.2f}-{adv_ratios[-1]:.2f})   naive / step = "
+          f"{n_med / s_med:.1f}x faster")
 
     print("\nbatched (instance-steps/s; ratio = bare matmul time / engine step time):")
     for dtype, B in [(np.float64, b) for b in (1, 64, 1024, 16384)] + \
@@ -127,10 +135,10 @@ def main() -> None:
         inner = max(2, int(20000 / (1 + B / 8)))
         r = 3 if B >= 16384 else reps
         mm = statistics.median(per_step(lambda: np.matmul(We, src, out=dst), inner, r))
-        st = statistics.median(per_step(eng.step, inner, r))
+        st = statistics.median(per_step(eng.advance, inner, r))
         print(f"  {np.dtype(dtype).name} B = {B:5d}: {B / st / 1e6:8.3f} M inst-steps/s   matmul alone "
               f"{B / mm / 1e6:8.3f} M/s   ratio {mm / st:.2f}")
-    print(f"\nratio_vs_floor={s_med / f_med:.2f}")
+    print(f"\nratio_vs_floor={statistics.median(ratios):.2f}")
 
 
 if __name__ == "__main__":

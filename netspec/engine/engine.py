@@ -34,6 +34,7 @@ import numpy as np
 
 from .. import expr, neurons
 from ..ir import parameter_env
+from ..neurons import StepFn
 from .compile import CompiledNetwork
 from .trace import Trace
 
@@ -185,7 +186,9 @@ class Engine:
         self._gathered = [np.empty((n,) if not batched else (n, self.batch), self.dtype)
                           for _ in range(2)]
         self._frames = [self._frame(b) for b in self._buf]
-        self._fast = self._make_fast_step() if not (batched or self._general) else None
+        fast = not (batched or self._general)
+        self._fast = self._make_fast_step() if fast else None
+        self._fast_advance = self._make_fast_step(gather=False) if fast else None
 
     def _views(self, buf, group, kernel):
         out = buf[self._off + group.start:self._off + group.stop]
@@ -237,6 +240,11 @@ class Engine:
         width = max(a.shape[1] for a in arrays)
         return np.concatenate([np.broadcast_to(a, (a.shape[0], width)) for a in arrays])
 
+    @property
+    def _cur(self) -> int:
+        """Which of the two buffers holds the current state (they alternate every step)."""
+        return self.t & 1
+
     def _clock(self) -> int:
         return self.t + 1
 
@@ -272,8 +280,7 @@ class Engine:
         cur = self._buf[0]
         cur[self._out] = self._init if (self.batch is None or np.ndim(self._init) == 2) \
             else self._init[:, None]
-        self._cur = 0
-        self.t = 0
+        self.t = 0  # the buffer holding the current state is t & 1
         for group, kernel in zip(self.net.groups, self._kernels):
             _, out, bias = self._views(cur, group, kernel)
             kernel.reset(out, bias)
@@ -294,11 +301,8 @@ class Engine:
         return float(v) if self.batch is None else v.copy()
 
     # stepping ------------------------------------------------------------------------------
-    def step(self) -> np.ndarray:
-        """Advance one step; returns the new outputs in `net.names` order, (N,) or (B, N), as a
-        view that is valid until the next step."""
-        if self._fast is not None:
-            return self._fast()
+    def _advance(self) -> np.ndarray:
+        """One step, general or batched; returns the new state buffer (layout order)."""
         nxt = 1 - self._cur
         src, dst = self._buf[self._cur], self._buf[nxt]
         frame = self._frames[nxt]
@@ -316,32 +320,60 @@ class Engine:
             dst[level] += self._W0[level] @ dst[: self.net.n]
             for call in calls:
                 call()
-        self._cur = nxt
         self.t += 1
-        return self._gather(dst)
+        return dst
 
-    def _make_fast_step(self):
+    def step(self) -> np.ndarray:
+        """Advance one step; returns the new outputs in `net.names` order, (N,) or (B, N), as a
+        view that is valid until the next step."""
+        if self._fast is not None:
+            return self._fast()
+        return self._gather(self._advance())
+
+    def advance(self, steps: int = 1) -> None:
+        """Advance `steps` steps without reading the outputs (a warm-up, say): the cheapest
+        way to step."""
+        advance = self._fast_advance if self._fast is not None else self._advance
+        for _ in range(steps):
+            advance()
+
+    def _make_fast_step(self, gather: bool = True):
         """The single-instance step as a closure over prebound arrays: the hot path.
 
         Per step: one matrix-vector product, the kernels' closures (one tanh, one clip and a
-        4-element threshold check for the beetle) and one gather into `names` order.
+        4-element threshold check for the beetle) and, for `step()`, one gather into `names`
+        order. Up to four closures are called without a loop (padded with a C-level no-op).
         """
         W, used = self._W, self._used
         frames = []
         for cur in (0, 1):
             src, dst = self._buf[cur], self._buf[1 - cur]
-            frames.append((src[:used], dst, tuple(self._frames[1 - cur][0]), dst.take,
-                           self._gathered[1 - cur]))
+            calls = tuple(self._frames[1 - cur][0])
+            if len(calls) > 4:
+                calls = (_chain(calls),)
+            calls += (tuple,) * (4 - len(calls))  # tuple() does nothing, in C
+            frames.append((src[:used], dst, *calls, dst.take, self._gathered[1 - cur]))
         dot, perm = np.dot, self._perm
         engine = self
 
+        if not gather:
+            def advance() -> None:
+                src, dst, c0, c1, c2, c3, _, _ = frames[engine.t & 1]
+                dot(W, src, dst)
+                c0()
+                c1()
+                c2()
+                c3()
+                engine.t += 1
+            return advance
+
         def step() -> np.ndarray:
-            cur = engine._cur
-            src, dst, calls, take, gathered = frames[cur]
+            src, dst, c0, c1, c2, c3, take, gathered = frames[engine.t & 1]
             dot(W, src, dst)
-            for call in calls:
-                call()
-            engine._cur = 1 - cur
+            c0()
+            c1()
+            c2()
+            c3()
             engine.t += 1
             return take(perm, None, gathered, "clip")  # "raise" would buffer the output
 
@@ -364,12 +396,31 @@ class Engine:
             merged.update(inputs or {})
             self.set_inputs(merged)
         n = self.net.n
-        shape = (steps + 1, n) if self.batch is None else (steps + 1, self.batch, n)
+        # rows gathered straight into the trace: (steps + 1, N) or (steps + 1, N, B), the
+        # batched one handed out as a (steps + 1, B, N) view
+        shape = (steps + 1, n) if self.batch is None else (steps + 1, n, self.batch)
         data = np.empty(shape)
-        data[0] = self._gather(self._buf[self._cur])
+        perm = self._perm
+        data[0] = self._buf[self._cur].take(perm, 0)
+        advance = self._fast_advance if self._fast is not None else self._advance
+        same = self.dtype == data.dtype
         for k in range(1, steps + 1):
-            data[k] = self.step()
+            advance()
+            if same:
+                self._buf[self._cur].take(perm, 0, data[k], "clip")
+            else:  # float32 stepping, float64 traces
+                data[k] = self._buf[self._cur].take(perm, 0)
+        if self.batch is not None:
+            data = data.transpose(0, 2, 1)
         return Trace(data, self.net.names, self.net.rate_hz, self.t - steps)
+
+
+def _chain(calls: tuple) -> StepFn:
+    """One callable running `calls` in order."""
+    def chained() -> None:
+        for call in calls:
+            call()
+    return chained
 
 
 def posture(net: CompiledNetwork, inputs: Mapping[str, float]) -> np.ndarray:

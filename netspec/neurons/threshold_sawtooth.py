@@ -25,7 +25,7 @@ activation row carries a, and the output row is a recurrence y(t+1) = y(t) + slo
 from __future__ import annotations
 
 from functools import partial
-from operator import ge, ne
+from operator import ge
 
 import numpy as np
 
@@ -146,7 +146,7 @@ class _Ramp(Kernel):
 
         def check() -> None:
             p = act.tolist()
-            if any(map(ne, map(ge, p, thr), kernel.up)):
+            if list(map(ge, p, thr)) != kernel.up:  # a crossing (list compare runs in C)
                 kernel._restart(p, out, bias, clock())
         return check
 

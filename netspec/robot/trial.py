@@ -207,8 +207,7 @@ class Trial:
     def warm_up(self) -> None:
         self.engine = Engine(self.net, inputs=self.inputs)
         extra = int(self.rng.integers(0, 87)) if self.perturb else 0
-        for _ in range(self.cfg.warmup_steps + extra):
-            self.engine.step()
+        self.engine.advance(self.cfg.warmup_steps + extra)
 
     # 4. the closed loop --------------------------------------------------------------------------
     def recorder(self) -> Recorder:
