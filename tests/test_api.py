@@ -37,3 +37,12 @@ def test_python_dash_m_netspec(tmp_path):
                            str(ROOT / "networks" / "so2_oscillator.yaml")],
                           capture_output=True, text=True)
     assert proc.returncode == 0 and ": ok (network so2_oscillator" in proc.stdout
+
+
+def test_the_readme_example_runs(monkeypatch):
+    monkeypatch.chdir(ROOT)
+    readme = (ROOT / "README.md").read_text()
+    (block,) = [b for b in re.findall(r"```python\n(.*?)```", readme, re.S)]
+    namespace: dict = {}
+    exec(compile(block, "README.md", "exec"), namespace)  # the README's own code
+    assert namespace["sweep"]["CPG.C1"].shape == (301, 4)

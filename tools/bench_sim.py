@@ -1,6 +1,6 @@
 """Benchmark the closed loop against bare physics, side by side in one run (not a test).
 
-The closed loop (network step, adapter, signals, switching rules, logging) runs a trial;
+The closed loop (network step, binding, signals, switching rules, logging) runs a trial;
 then the same model replays, from the same start state, the very same control sequence with a
 bare `mj_step(nstep=k)` loop, so both do the same physics (same contacts). Prints the
 real-time factors and, last, `overhead_vs_bare_physics=X` (closed-loop wall / bare wall;
@@ -66,7 +66,7 @@ def main() -> None:
           f"{c / steps * 1e6:.2f} us per physics step)")
     print(f"  bare mj_step:  {b:.3f} s wall  ({args.duration / b:6.1f}x real time, "
           f"{b / steps * 1e6:.2f} us per physics step)")
-    print(f"  per network step: controller + adapter + logging = "
+    print(f"  per network step: controller + binding + logging = "
           f"{(c - b) / len(result.substeps) * 1e6:.1f} us")
     print(f"overhead_vs_bare_physics={c / b:.3f}")
 
