@@ -24,18 +24,22 @@ import numpy as np
 
 from .artifacts import atomic_write, manifest, write_json
 from .diagnostics import Diagnostic, NetspecError
+from .robot.trial import RunConfig
 
 DEFAULT_NETWORK = "networks/dung_beetle.yaml"
+
+
+_TRIAL = RunConfig(behaviour="")  # the trial's defaults, the one place they are set
 
 
 @dataclass(frozen=True)
 class RunRequest:
     file: str = DEFAULT_NETWORK
     behaviour: str | None = None         # None: the network's default_behaviour
-    scene: str = "flat"
-    slope_deg: float = 15.0
-    duration_s: float = 120.0
-    seed: int = 0
+    scene: str = _TRIAL.scene
+    slope_deg: float = _TRIAL.slope_deg
+    duration_s: float = _TRIAL.duration_s
+    seed: int = _TRIAL.seed
     out: str | None = None               # None: runs/<time>-<behaviour>-<scene>-seed<K>
     video: str | None = None
     viewer: bool = False
@@ -56,7 +60,7 @@ class RunOutcome:
 def _checked(request: RunRequest):
     """Load the network and check every setting; nothing is written yet."""
     from .pipeline import load, load_overlay
-    from .robot.trial import Controller, RunConfig, check_config
+    from .robot.trial import Controller, check_config
     params = load_overlay(request.overlay) if request.overlay else {}
     params.update(request.params)
     if not Path(request.file).exists() and request.file == DEFAULT_NETWORK:
@@ -122,7 +126,7 @@ def run(request: RunRequest, progress: Callable[[float], None] | None = None) ->
     import mujoco
     write_json(partial / "manifest.json", manifest(
         request.file, command="run", behaviour=cfg.behaviour, scene=cfg.scene,
-        slope_deg=request.slope_deg, duration_s=cfg.duration_s, seed=cfg.seed,
+        slope_deg=result.metrics["slope_deg"], duration_s=cfg.duration_s, seed=cfg.seed,
         parameters=network.parameters, overlay=request.overlay, mujoco=mujoco.__version__,
         model_dir=ctl.robot.model_dir, wall_time_s=round(wall, 3),
         real_time_factor=round(cfg.duration_s / wall, 1), files=files + ["manifest.json"]))

@@ -26,8 +26,12 @@ import numpy as np
 
 from .artifacts import atomic_write
 from .diagnostics import Diagnostic, NetspecError, did_you_mean
+from .robot.trial import RunConfig
 
 OBJECTIVES = ("distance", "ball")
+
+
+_TRIAL = RunConfig(behaviour="")  # scene and slope defaults come from the trial
 
 
 @dataclass(frozen=True)
@@ -37,9 +41,9 @@ class TuneRequest:
     network: str
     behaviour: str
     out: str
-    scene: str = "flat"
-    slope_deg: float = 15.0
-    duration_s: float = 60.0
+    scene: str = _TRIAL.scene
+    slope_deg: float = _TRIAL.slope_deg
+    duration_s: float = 60.0  # shorter than a run's: every candidate runs once per seed
     seeds: tuple[int, ...] = (0, 1)
     params: tuple[str, ...] | None = None   # None: every tunable parameter
     objective: str | None = None            # None: ball for ball scenes, distance otherwise
@@ -85,7 +89,7 @@ def _init(job: TuneJob) -> None:
 
 def _evaluate(u: list[float]) -> float:
     from .pipeline import load
-    from .robot.trial import RunConfig, SimulationError, simulate_robot
+    from .robot.trial import SimulationError, simulate_robot
     job: TuneJob = _WORKER["job"]
     params = {n: lo + min(1.0, max(0.0, x)) * (hi - lo)
               for n, lo, hi, x in zip(job.names, job.lo, job.hi, u)}
@@ -120,7 +124,7 @@ def plan(loaded, names: list[str] | None) -> tuple[list[str], list[float], list[
 def tune(request: TuneRequest, log=print) -> dict:
     """Check the request, run (or resume) the search, write the overlay; returns the best."""
     from .pipeline import load
-    from .robot.trial import Controller, RunConfig, check_config
+    from .robot.trial import Controller, check_config
     network = load(request.network)
     names, lo, hi = plan(network, list(request.params) if request.params else None)
     check_config(Controller.of(network), RunConfig(

@@ -47,8 +47,11 @@ class _Leaky(Kernel):
 @register
 class LeakyTanh(NeuronType):
     name = "leaky_tanh"
-    description = "CTRNN neuron: a += (dt/tau)(-a + input), o = tanh(a)"
-    fields = (Field("tau", description="time constant in seconds (> 0); dt = 1/rate_hz"),)
+    description = ("a continuous-time (CTRNN) neuron, Euler-integrated with dt = 1/rate_hz: "
+                   "a(t+1) = a(t) + (dt/tau)(-a(t) + sum w o(t) + b + x), o = tanh(a); `init` "
+                   "is the output, so a(0) = atanh(init) and |init| < 1")
+    fields = (Field("tau", description="time constant in seconds (> 0); tau = dt makes it a "
+                    "plain tanh; lint warns when tau < dt"),)
 
     def layout_rank(self, variant: str) -> int:
         return 30

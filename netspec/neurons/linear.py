@@ -15,7 +15,7 @@ class _Clip(Kernel):
 @register
 class Linear(NeuronType):
     name = "linear"
-    description = "o = a, optionally clipped to [lo, hi]"
+    description = "o = a; with `clip`, o = min(max(a, lo), hi)"
     fields = (Field("clip", None, "[lo, hi] the output is clipped to", kind="pair",
                     parts=("clip_lo", "clip_hi"), ordered=True),)
 

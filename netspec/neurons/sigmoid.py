@@ -15,7 +15,7 @@ from . import NeuronType, register
 @register
 class Sigmoid(NeuronType):
     name = "sigmoid"
-    description = "o = 1 / (1 + exp(-a)), the logistic function"
+    description = "o = 1 / (1 + e^-a), the logistic function, in (0, 1)"
 
     def layout_rank(self, variant: str) -> int:
         return 20

@@ -199,8 +199,8 @@ class _Direct(Kernel):
 @register
 class ThresholdSawtooth(NeuronType):
     name = "threshold_sawtooth"
-    description = ("PCPG unit: threshold s = +1 if a >= threshold else -1, then a sawtooth "
-                   "ramp over the remembered phase lengths")
+    description = ("the PCPG unit: a threshold neuron (s = +1 if a >= threshold, else -1) and "
+                   "a sawtooth ramping over the remembered lengths of the last phases (below)")
     fields = (
         Field("threshold", description="s = +1 while the activation is at or above it"),
         Field("initial_rise_steps", None, "remembered +1 phase length before one is "

@@ -22,7 +22,9 @@ _OUT = {"h1": 1, "h2": 1, "h3": -1, "h4": -1}
 @register
 class Vrn(NeuronType):
     name = "vrn"
-    description = "2-4-1 tanh multiplier of its inputs ID.x and ID.y (expands to 7 tanh neurons)"
+    description = ("the velocity regulating network, a 2-4-1 tanh multiplier: expands to "
+                   "`ID.x`, `ID.y`, `ID.h1`-`ID.h4` and the output `ID`; synapses go to `ID.x` "
+                   "and `ID.y`")
     compound = True
     fields = (
         Field("hidden_weight", 1.7246, "input -> hidden weight magnitude W"),
