@@ -64,7 +64,7 @@ class NetworkError(ValueError):
     """Raised by any stage when the user's input is wrong; carries every diagnostic found."""
 
     def __init__(self, diagnostics: Iterable[Diagnostic]):
-        self.diagnostics: tuple[Diagnostic, ...] = tuple(diagnostics)
+        self.diagnostics: list[Diagnostic] = list(diagnostics)
         super().__init__("\n".join(format_diagnostic(d) for d in self.diagnostics))
 
 

@@ -10,7 +10,8 @@ defaults, so everything downstream uses them. `load_overlay` reads a `netspec tu
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 from .diagnostics import Diagnostic, NetspecError, did_you_mean
@@ -33,7 +34,6 @@ class Network:
     spec: NetworkSpec | ModuleSpec
     resolved: ResolvedNetwork
     graph: NetworkGraph
-    _compiled: list = field(default_factory=list, repr=False, compare=False)
 
     @property
     def name(self) -> str:
@@ -62,13 +62,11 @@ class Network:
 
     def compile(self) -> CompiledNetwork:
         """The frozen arrays of this network (compiled once, then shared: they are read-only)."""
-        if not self._compiled:
-            self._compiled.append(compile_network(self.resolved))
-        return self._compiled[0]
+        return self.compiled
 
-    @property
+    @cached_property
     def compiled(self) -> CompiledNetwork:
-        return self.compile()
+        return compile_network(self.resolved)
 
 
 def _pipeline(node: Node, file: str, params: Mapping[str, float] | None) -> Network:
