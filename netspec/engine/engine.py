@@ -356,6 +356,7 @@ class Engine:
         dot, perm = np.dot, self._perm
         engine = self
 
+        # two near-copies on purpose: step() calling advance() would cost a Python frame
         if not gather:
             def advance() -> None:
                 src, dst, c0, c1, c2, c3, _, _ = frames[engine.t & 1]
