@@ -1,5 +1,6 @@
-# Two entry points a new user needs: `make run` and `make test`.
-# Both create the virtual environment on first use.
+# Two entry points a new user needs: `make run` and `make test`. Both install what a fresh
+# Debian/Ubuntu machine lacks (tools/system-deps.sh) and create the virtual environment with
+# every extra (netspec[all] + the test tools), at the versions in constraints.txt.
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -7,10 +8,11 @@ STAMP := $(VENV)/.installed
 
 .PHONY: run test bench trials clean
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml constraints.txt
+	PY=$(PY) sh tools/system-deps.sh
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
-	$(BIN)/pip install -q -e '.[dev]'
+	$(BIN)/pip install -q -c constraints.txt -e '.[dev]'
 	touch $(STAMP)
 
 # The main job: the shipped dung beetle robot walking forward on flat ground in MuJoCo (120 s),
@@ -24,7 +26,7 @@ trials: $(STAMP)
 	MUJOCO_GL=egl $(BIN)/python tools/trials.py
 
 test: $(STAMP)
-	$(BIN)/ruff check netspec tests tools
+	$(BIN)/ruff check netspec tests tools examples
 	MUJOCO_GL=egl $(BIN)/python -m pytest -q
 
 bench: $(STAMP)

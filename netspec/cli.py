@@ -18,6 +18,7 @@ from pathlib import Path
 
 from . import __version__
 from .diagnostics import Diagnostic, NetspecError, did_you_mean, format_diagnostic
+from .extras import require
 from .run import DEFAULT_NETWORK, RunRequest
 from .tune import TuneRequest
 
@@ -177,6 +178,8 @@ def cmd_simulate(args) -> int:
             plot_names.append(name)
     if problems:
         raise NetspecError(problems)
+    if args.plot is not None:
+        require("simulate --plot", "matplotlib")
     trace = Engine(net).run(args.steps, inputs=inputs)
     out = Path(args.out)
 
@@ -196,7 +199,7 @@ def cmd_simulate(args) -> int:
                     title)
         written.append("traces.png")
     write_json(out / "manifest.json", manifest(
-        args.file, command="simulate", behaviour=behaviour, inputs=inputs,
+        network.path, command="simulate", behaviour=behaviour, inputs=inputs,
         parameters=network.parameters, steps=args.steps, files=written + ["manifest.json"]))
     print(f"wrote {', '.join(str(out / w) for w in written)} ({args.steps} steps, "
           f"{net.n} neurons)")
@@ -233,6 +236,8 @@ def cmd_render(args) -> int:
         raise NetspecError([Diagnostic("bad-format", f"-o {args.output}: unknown format "
                                        f"{fmt or '(none)'!r}; use .svg, .png, .pdf or .dot",
                                        None)])
+    if fmt != "dot":
+        require(f"rendering .{fmt}", "graphviz")
     network = _load(args.file)
     options = RenderOptions(expand=args.expand, weights=args.weights)
     if args.behaviour is not None:
@@ -278,6 +283,8 @@ def cmd_diff(args) -> int:
     sys.stdout.write(format_changes(changes, args.a, args.b))
     if args.output:
         from .views.render import RenderOptions, network_dot, render
+        if not args.output.endswith(".dot"):
+            require("diff -o", "graphviz")
         nodes, edges, removed = highlights(a.resolved, b.resolved, changes)
         counts = {op: sum(1 for c in changes if c.op == op) for op in "+-~"}
         title = (f"{Path(args.a).name} -> {Path(args.b).name}: {counts['+']} added (green), "
@@ -292,7 +299,7 @@ def cmd_diff(args) -> int:
 
 def add_run(p):
     p.add_argument("file", nargs="?", default=RUN.file, metavar="FILE",
-                   help=f"network file (default {DEFAULT_NETWORK})")
+                   help=f"network file, or a packaged network by name (default {DEFAULT_NETWORK})")
     p.add_argument("--duration", type=float, default=RUN.duration_s, metavar="SECONDS",
                    help=f"closed-loop time (default {RUN.duration_s:g})")
     p.add_argument("--seed", type=int, default=RUN.seed, metavar="K",
@@ -371,6 +378,25 @@ def cmd_tune(args) -> int:
     return 0
 
 
+def add_examples(p):
+    p.add_argument("dir", metavar="DIR", help="a new (or empty) directory")
+
+
+def cmd_examples(args) -> int:
+    from . import shipped
+    try:
+        written = shipped.copy_examples(args.dir)
+    except FileExistsError as exc:
+        raise NetspecError([Diagnostic("output-exists", f"examples {args.dir}: {exc}; nothing "
+                                       "was copied", None)]) from None
+    except OSError as exc:
+        raise NetspecError([Diagnostic("output-unwritable", f"examples {args.dir}: cannot write "
+                                       f"({exc.strerror})", None)]) from None
+    print(f"copied {', '.join(str(w) for w in written)}; try: netspec run "
+          f"{Path(args.dir) / 'networks' / 'dung_beetle.yaml'} --duration 10")
+    return 0
+
+
 def _nothing(p):
     pass
 
@@ -394,6 +420,8 @@ COMMANDS = [
      [BEHAVIOUR, SCENE, PARAM], add_run, cmd_run),
     ("tune", "CMA-ES over the network's tunable parameters; writes an overlay",
      [SCENE], add_tune, cmd_tune),
+    ("examples", "copy the shipped networks, modules and robot models into DIR", [],
+     add_examples, cmd_examples),
 ]
 
 

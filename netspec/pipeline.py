@@ -1,6 +1,6 @@
 """The pipeline in one call: text -> source -> spec -> resolve -> graph, as a `Network`.
 
-`load(path)` and `loads(text)` return a `Network` holding each stage's product (the source
+`load(path)` (a file, or a packaged network's name) and `loads(text)` return a `Network` holding each stage's product (the source
 tree, the spec, the resolved `ir` network and its graph); `Network.compile()` gives the arrays
 the engine steps. Either raises `NetworkError` with every problem of the first stage that
 failed (later stages never see broken input). `params` overrides are applied as new parameter
@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
+from . import shipped
 from .diagnostics import Diagnostic, NetspecError, did_you_mean
 from .engine import CompiledNetwork, compile_network
 from .expr import Expr
@@ -85,8 +86,21 @@ def _pipeline(node: Node, file: str, params: Mapping[str, float] | None) -> Netw
     return Network(file, node, spec, resolved, build_graph(resolved))
 
 
+def find(path: str | Path) -> Path:
+    """A file, or, for a bare name that is no file here, the packaged network of that name
+    (`dung_beetle`, `so2_oscillator`, ...)."""
+    p = Path(path)
+    if not p.exists():
+        packaged = shipped.network_path(str(path))
+        if packaged is not None:
+            return packaged
+    return p
+
+
 def load(path: str | Path, params: Mapping[str, float] | None = None) -> Network:
-    """Load and check a network (or module) file; `params` override parameter values."""
+    """Load and check a network (or module) file, or a packaged network by name; `params`
+    override parameter values."""
+    path = find(path)
     return _pipeline(load_file(path), str(path), params)
 
 

@@ -22,11 +22,12 @@ from pathlib import Path
 
 import numpy as np
 
+from . import extras, shipped
 from .artifacts import atomic_write, manifest, write_json
 from .diagnostics import Diagnostic, NetspecError
 from .robot.trial import RunConfig
 
-DEFAULT_NETWORK = "networks/dung_beetle.yaml"
+DEFAULT_NETWORK = shipped.DEFAULT_NETWORK  # the packaged dung beetle, from any directory
 
 
 _TRIAL = RunConfig(behaviour="")  # the trial's defaults, the one place they are set
@@ -61,12 +62,10 @@ def _checked(request: RunRequest):
     """Load the network and check every setting; nothing is written yet."""
     from .pipeline import load, load_overlay
     from .robot.trial import Controller, check_config
+    extras.require("netspec run", "mujoco", "matplotlib",
+                   *(["imageio_ffmpeg"] if request.video else []))
     params = load_overlay(request.overlay) if request.overlay else {}
     params.update(request.params)
-    if not Path(request.file).exists() and request.file == DEFAULT_NETWORK:
-        raise NetspecError([Diagnostic("file-not-found", f"no {request.file} here", None,
-                                       hint="run from the netspec checkout, or name a network "
-                                            "file")])
     network = load(request.file, params or None)
     ctl = Controller.of(network)
     behaviour = request.behaviour or network.default_behaviour or ""
@@ -125,7 +124,7 @@ def run(request: RunRequest, progress: Callable[[float], None] | None = None) ->
         files.append(video.finish(out))
     import mujoco
     write_json(partial / "manifest.json", manifest(
-        request.file, command="run", behaviour=cfg.behaviour, scene=cfg.scene,
+        network.path, command="run", behaviour=cfg.behaviour, scene=cfg.scene,
         slope_deg=result.metrics["slope_deg"], duration_s=cfg.duration_s, seed=cfg.seed,
         parameters=network.parameters, overlay=request.overlay, mujoco=mujoco.__version__,
         model_dir=ctl.robot.model_dir, wall_time_s=round(wall, 3),

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import extras
 from .artifacts import atomic_write
 from .diagnostics import Diagnostic, NetspecError, did_you_mean
 from .robot.trial import RunConfig
@@ -125,6 +126,7 @@ def tune(request: TuneRequest, log=print) -> dict:
     """Check the request, run (or resume) the search, write the overlay; returns the best."""
     from .pipeline import load
     from .robot.trial import Controller, check_config
+    extras.require("netspec tune", "cma", "mujoco")
     network = load(request.network)
     names, lo, hi = plan(network, list(request.params) if request.params else None)
     check_config(Controller.of(network), RunConfig(

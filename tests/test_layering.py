@@ -14,19 +14,21 @@ PKG = Path(__file__).resolve().parent.parent / "netspec"
 # what each part of the package may import from netspec (besides itself), directly or not
 ALLOWED = {
     "diagnostics": set(),
+    "extras": {"diagnostics"},
+    "shipped": set(),
     "expr": set(),
     "ir": {"expr", "diagnostics"},
     "neurons": {"ir", "expr", "diagnostics"},
     "lang": {"neurons", "ir", "expr", "diagnostics"},
     "engine": {"neurons", "ir", "expr", "diagnostics"},
-    "robot": {"engine", "neurons", "ir", "expr", "diagnostics"},
+    "robot": {"engine", "neurons", "ir", "expr", "diagnostics", "extras"},
     "artifacts": {"__init__"},
-    "pipeline": {"lang", "engine", "neurons", "ir", "expr", "diagnostics"},
-    "views": {"pipeline", "lang", "engine", "robot", "neurons", "ir", "expr", "diagnostics",
+    "pipeline": {"lang", "engine", "neurons", "ir", "expr", "diagnostics", "shipped"},
+    "views": {"extras", "shipped", "pipeline", "lang", "engine", "robot", "neurons", "ir", "expr", "diagnostics",
               "artifacts", "__init__"},
-    "tune": {"pipeline", "lang", "engine", "robot", "neurons", "ir", "expr", "diagnostics",
+    "tune": {"extras", "shipped", "pipeline", "lang", "engine", "robot", "neurons", "ir", "expr", "diagnostics",
              "artifacts", "__init__"},
-    "run": {"pipeline", "lang", "engine", "robot", "views", "neurons", "ir", "expr", "diagnostics",
+    "run": {"extras", "shipped", "pipeline", "lang", "engine", "robot", "views", "neurons", "ir", "expr", "diagnostics",
             "artifacts", "__init__"},
 }
 # third-party libraries a part may never load, directly or through anything it imports

@@ -34,6 +34,7 @@ import numpy as np
 
 from ..diagnostics import Diagnostic, NetspecError, did_you_mean
 from ..engine import CompiledNetwork, Engine, posture
+from ..extras import require
 from ..ir import RobotMap, SwitchRule
 from .binding import bind, signal_value
 from .metrics import measure
@@ -135,6 +136,7 @@ class Trial:
     """One closed-loop trial, phase by phase (see the module docstring)."""
 
     def __init__(self, ctl: Controller, cfg: RunConfig):
+        require("a MuJoCo trial", "mujoco")
         import mujoco
         check_config(ctl, cfg)
         self.mj = mujoco

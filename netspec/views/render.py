@@ -22,6 +22,7 @@ from pathlib import Path
 from .. import neurons
 from ..artifacts import atomic_write
 from ..diagnostics import Diagnostic, NetspecError
+from ..extras import require
 from ..ir import ResolvedNetwork
 
 EXC, INH, MUTED = "#b2182b", "#2166ac", "#c8c8c8"
@@ -289,6 +290,7 @@ def render(dot_text: str, path: str | Path) -> Path:
                                        f"of .{', .'.join(FORMATS)}", None)])
     if fmt == "dot":
         return atomic_write(path, lambda fh: fh.write(dot_text))
+    require(f"rendering .{fmt}", "graphviz")
     import graphviz
     try:
         data = graphviz.Source(dot_text).pipe(format=fmt)
