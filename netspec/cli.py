@@ -19,7 +19,7 @@ from pathlib import Path
 from . import __version__
 from .diagnostics import Diagnostic, NetspecError, did_you_mean, format_diagnostic
 from .extras import require
-from .run import DEFAULT_NETWORK, RunRequest
+from .run import RunRequest
 from .tune import TuneRequest
 
 RUN = RunRequest()
@@ -29,6 +29,42 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str):  # exit 2 with the usage line, as argparse does
         self.print_usage(sys.stderr)
         self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+class _Help(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
+    """Defaults shown after an option's help (when it has a real one); examples as written."""
+
+    def _get_help_string(self, action):
+        if action.default in (None, False, [], argparse.SUPPRESS) or "default" in (
+                action.help or ""):
+            return action.help
+        return super()._get_help_string(action)
+
+
+EXAMPLES = {
+    "check": "netspec check networks/dung_beetle.yaml\nnetspec check dung_beetle "
+             "--format github      # a packaged network; CI annotations",
+    "info": "netspec info dung_beetle\nnetspec info networks/so2_oscillator.yaml --json",
+    "simulate": "netspec simulate dung_beetle --behaviour forward_walking --steps 300 "
+                "--out out/sim --plot\nnetspec simulate so2_oscillator --param MI=0.1 "
+                "--steps 200 --out out/fast",
+    "render": "netspec render dung_beetle -o beetle.svg\nnetspec render dung_beetle -o "
+              "walk.svg --behaviour forward_walking --expand --weights",
+    "lint": "netspec lint networks/vrn_gain_demo.yaml",
+    "schema": "netspec schema > netspec.schema.json",
+    "diff": "netspec diff so2_oscillator my_oscillator.yaml -o changes.svg",
+    "run": "netspec run                                     # the beetle walks, 120 s\n"
+           "netspec run --behaviour ball_rolling_flat --scene ball_slope --slope-deg 15 "
+           "--duration 180 --out out/b15 --video out/b15.mp4",
+    "tune": "netspec tune dung_beetle --behaviour forward_walking --duration 60 --seeds 0,1 "
+            "--params g_walk_BC_front --generations 6 --out out/tune",
+    "examples": "netspec examples mynets && netspec run mynets/networks/dung_beetle.yaml",
+    "completion": "netspec completion bash > ~/.local/share/bash-completion/completions/netspec",
+}
+
+# diagnostics about the command line itself (no file position): usage errors, exit 2
+USAGE_CODES = {"bad-value", "bad-format", "unknown-behaviour", "unknown-scene", "unknown-neuron",
+               "unknown-parameter", "bad-option"}
 
 
 def _assignment(text: str) -> tuple[str, float]:
@@ -44,14 +80,47 @@ def _assignment(text: str) -> tuple[str, float]:
     return name.strip(), number
 
 
-def _positive_int(text: str) -> int:
+def _whole(lo: int, hi: int):
+    """An argparse type: a whole number in [lo, hi] (a bad value is a usage error, exit 2)."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        if not lo <= value <= hi:
+            raise argparse.ArgumentTypeError(f"must be between {lo} and {hi}, got {value}")
+        return value
+    parse.__name__ = "whole number"
+    return parse
+
+
+def _number(lo: float, hi: float, *, open_low: bool = False):
+    """An argparse type: a finite number in [lo, hi] (or (lo, hi] with open_low)."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not math.isfinite(value) or value > hi or value < lo or (open_low and value == lo):
+            where = f"({lo:g}, {hi:g}]" if open_low else f"[{lo:g}, {hi:g}]"
+            raise argparse.ArgumentTypeError(f"must be in {where}, got {text}")
+        return value
+    parse.__name__ = "number"
+    return parse
+
+
+def _seed_list(text: str) -> tuple[int, ...]:
     try:
-        value = int(text)
+        seeds = tuple(int(k) for k in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 0 or value > 10_000_000:
-        raise argparse.ArgumentTypeError(f"steps must be between 0 and 10000000, got {value}")
-    return value
+        raise argparse.ArgumentTypeError(f"expected comma-separated whole numbers, got "
+                                         f"{text!r}") from None
+    if not seeds or any(k < 0 for k in seeds) or len(seeds) > 1000:
+        raise argparse.ArgumentTypeError(f"seeds are 1 to 1000 whole numbers >= 0, got {text!r}")
+    return seeds
+
+
+STEPS = _whole(0, 10_000_000)
 
 
 # --- shared options ------------------------------------------------------------------------
@@ -74,14 +143,15 @@ def _param_option(p):
 
 def _scene_options(p):
     p.add_argument("--scene", default=RUN.scene, metavar="S",
-                   help=f"flat, slope, ball_flat or ball_slope (default {RUN.scene})")
-    p.add_argument("--slope-deg", type=float, default=RUN.slope_deg, metavar="D",
-                   help=f"ramp angle for the slope scenes, 0-30 (default {RUN.slope_deg:g})")
+                   help="flat, slope, ball_flat or ball_slope")
+    p.add_argument("--slope-deg", type=_number(0, 30), default=RUN.slope_deg, metavar="D",
+                   help="ramp angle for the slope scenes, 0-30")
 
 
 # --- commands ------------------------------------------------------------------------------
 
-def _print_diagnostics(diagnostics: Sequence[Diagnostic]) -> None:
+def _print_diagnostics(diagnostics: Sequence[Diagnostic], stream=None) -> None:
+    stream = stream or sys.stderr
     cache: dict[str, list[str]] = {}
     for d in diagnostics:
         if d.span is not None and d.span.file not in cache:
@@ -90,7 +160,7 @@ def _print_diagnostics(diagnostics: Sequence[Diagnostic]) -> None:
                                                                  errors="replace").splitlines()
             except OSError:
                 cache[d.span.file] = []
-        print(format_diagnostic(d, cache), file=sys.stderr)
+        print(format_diagnostic(d, cache), file=stream)
 
 
 def _load(path: str, params=None):
@@ -116,17 +186,60 @@ def _unknown_behaviour(net, name: str) -> Diagnostic:
                       or "it declares no behaviours")
 
 
+def add_files(p):
+    p.add_argument("files", nargs="+", metavar="FILE",
+                   help="network or module files, or packaged networks by name")
+
+
 def add_check(p):
-    p.add_argument("files", nargs="+", metavar="FILE")
+    add_files(p)
+    p.add_argument("--format", choices=("text", "json", "github"), default="text",
+                   help="text: compiler-style; json: one record per problem on stdout; "
+                        "github: ::error annotations for GitHub Actions")
+
+
+def _record(d: Diagnostic) -> dict:
+    return {"file": d.file, "line": d.line, "col": d.col, "severity": d.severity,
+            "code": d.code, "message": d.message, "path": d.path or None, "hint": d.hint}
+
+
+def _github(d: Diagnostic) -> str:
+    def esc(text: str, prop: bool = False) -> str:
+        text = text.replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
+        return text.replace(":", "%3A").replace(",", "%2C") if prop else text
+    where = ""
+    if d.span is not None:
+        where = f" file={esc(d.file, True)},line={d.line},col={d.col}"
+    kind = "error" if d.severity == "error" else ("warning" if d.severity == "warning"
+                                                  else "notice")
+    message = f"[{d.code}] {d.message}" + (f" ({d.hint})" if d.hint else "")
+    return f"::{kind}{where},title=netspec {esc(d.code, True)}::{esc(message)}" \
+        if where else f"::{kind} title=netspec {esc(d.code, True)}::{esc(message)}"
 
 
 def cmd_check(args) -> int:
-    failed: list = []
-    for file, network in _load_each(args.files, failed):
+    from .pipeline import load
+    failed, records = [], []
+    for file in args.files:
+        try:
+            network = load(file)
+        except NetspecError as exc:
+            failed.append(file)
+            if args.format == "text":
+                _print_diagnostics(exc.diagnostics)
+            elif args.format == "github":
+                for d in exc.diagnostics:
+                    print(_github(d))
+            records += [_record(d) for d in exc.diagnostics]
+            continue
         net = network.resolved
-        kind = "module" if net.is_module else "network"
-        print(f"{file}: ok ({kind} {net.name}: {len(net.neurons)} neurons, "
-              f"{len(net.synapses)} synapses)")
+        if args.format == "text":
+            kind = "module" if net.is_module else "network"
+            print(f"{file}: ok ({kind} {net.name}: {len(net.neurons)} neurons, "
+                  f"{len(net.synapses)} synapses)")
+    if args.format == "json":
+        print(json.dumps({"ok": not failed, "files": list(args.files), "failed": failed,
+                          "diagnostics": records}, indent=2))
     return 1 if failed else 0
 
 
@@ -146,7 +259,7 @@ def add_simulate(p):
     p.add_argument("file", metavar="FILE")
     p.add_argument("--set", dest="sets", action="append", type=_assignment, default=[],
                    metavar="NEURON=VALUE", help="constant external input to a neuron")
-    p.add_argument("--steps", type=_positive_int, required=True, metavar="N")
+    p.add_argument("--steps", type=STEPS, required=True, metavar="N")
     p.add_argument("--out", required=True, metavar="DIR")
     p.add_argument("--plot", nargs="?", const="", default=None, metavar="NEURONS",
                    help="also write traces.png; optionally a comma-separated list of neurons")
@@ -257,7 +370,7 @@ def cmd_lint(args) -> int:
     failed: list = []
     for file, network in _load_each(args.files, failed):
         found = lint(network)
-        _print_diagnostics(found)
+        _print_diagnostics(found, sys.stdout)  # findings are the command's output
         warnings = sum(1 for d in found if d.severity == "warning")
         print(f"{file}: {warnings} warning(s)")
     return 1 if failed else 0
@@ -294,30 +407,46 @@ def cmd_diff(args) -> int:
                                 extra_edges=removed)
         render(network_dot(b.resolved, options), args.output)
         print(f"wrote {args.output}")
-    return 0
+    return 1 if changes else 0  # as diff(1): 0 same, 1 different, 2 trouble
 
 
 def add_run(p):
     p.add_argument("file", nargs="?", default=RUN.file, metavar="FILE",
-                   help=f"network file, or a packaged network by name (default {DEFAULT_NETWORK})")
-    p.add_argument("--duration", type=float, default=RUN.duration_s, metavar="SECONDS",
-                   help=f"closed-loop time (default {RUN.duration_s:g})")
-    p.add_argument("--seed", type=int, default=RUN.seed, metavar="K",
+                   help="network file, or a packaged network by name")
+    p.add_argument("--duration", type=_number(0, 3600, open_low=True), default=RUN.duration_s,
+                   metavar="SECONDS", help="closed-loop time")
+    p.add_argument("--seed", type=_whole(0, 2**32 - 1), default=RUN.seed, metavar="K",
                    help="0 = nominal start; K > 0 perturbs the start (see docs/running.md)")
-    p.add_argument("--out", metavar="DIR", help="a fresh directory (default runs/<time>-...)")
+    p.add_argument("--out", metavar="DIR", help="a fresh directory (by default "
+                   "runs/<time>-<behaviour>-<scene>-seed<K>)")
     p.add_argument("--video", metavar="OUT.mp4", help="also render a video (offscreen)")
     p.add_argument("--viewer", action="store_true", help="watch in MuJoCo's viewer (needs a "
                    "display)")
     p.add_argument("--overlay", metavar="FILE", help="parameter overlay written by netspec tune")
 
 
-def _progress(total: float):
-    def show(frac: float) -> None:
-        filled = int(frac * 30)
-        sys.stderr.write(f"\r  [{'#' * filled}{'.' * (30 - filled)}] {frac * 100:5.1f}%  "
-                         f"{frac * total:6.1f}/{total:g} s simulated")
-        sys.stderr.flush()
-    return show
+class _Bar:
+    """A tqdm progress bar with ETA on a terminal's stderr; nothing when not a tty."""
+
+    def __init__(self, total: float, unit: str, desc: str):
+        self.bar = None
+        if sys.stderr.isatty():
+            try:
+                from tqdm import tqdm
+            except ImportError:
+                return
+            self.bar = tqdm(total=total, unit=unit, desc=desc, leave=False, file=sys.stderr,
+                            bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:g} "
+                                       "{unit} [{elapsed}<{remaining}]")
+
+    def fraction(self, done: float) -> None:
+        if self.bar is not None:
+            self.bar.n = done * self.bar.total
+            self.bar.refresh()
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
 
 
 def cmd_run(args) -> int:
@@ -326,12 +455,11 @@ def cmd_run(args) -> int:
                          slope_deg=args.slope_deg, duration_s=args.duration, seed=args.seed,
                          out=args.out, video=args.video, viewer=args.viewer,
                          params=dict(args.params), overlay=args.overlay)
-    tty = sys.stderr.isatty()
+    bar = _Bar(request.duration_s, "s simulated", "run")
     try:
-        outcome = run(request, progress=_progress(request.duration_s) if tty else None)
+        outcome = run(request, progress=bar.fraction if bar.bar is not None else None)
     finally:
-        if tty:
-            print(file=sys.stderr)
+        bar.close()
     print(summary(outcome))
     return 0
 
@@ -342,37 +470,41 @@ TUNE = TuneRequest(network="", behaviour="", out="")
 def add_tune(p):
     p.add_argument("file", metavar="FILE")
     p.add_argument("--behaviour", required=True, metavar="B", help="the behaviour to tune")
-    p.add_argument("--duration", type=float, default=TUNE.duration_s, metavar="SECONDS",
-                   help=f"closed-loop time per trial (default {TUNE.duration_s:g})")
-    p.add_argument("--seeds", default=",".join(map(str, TUNE.seeds)), metavar="K,K,...",
+    p.add_argument("--duration", type=_number(0, 3600, open_low=True), default=TUNE.duration_s,
+                   metavar="SECONDS", help="closed-loop time per trial")
+    p.add_argument("--seeds", type=_seed_list, default=TUNE.seeds, metavar="K,K,...",
                    help="seeds scored per candidate")
     p.add_argument("--params", metavar="NAME,...", help="a subset of the tunable parameters")
     p.add_argument("--objective", choices=("distance", "ball"), default=None,
                    help="default: ball for ball scenes, distance otherwise")
     p.add_argument("--aggregate", choices=("min", "mean"), default=TUNE.aggregate)
-    p.add_argument("--generations", type=_positive_int, default=TUNE.generations, metavar="G")
-    p.add_argument("--popsize", type=_positive_int, default=TUNE.popsize, metavar="P")
-    p.add_argument("--sigma", type=float, default=TUNE.sigma, help="initial step, in units of "
-                   "each parameter's range")
-    p.add_argument("--workers", type=_positive_int, default=TUNE.workers, metavar="N")
+    p.add_argument("--generations", type=_whole(1, 100_000), default=TUNE.generations,
+                   metavar="G", help="generations in all (--resume continues up to G)")
+    p.add_argument("--popsize", type=_whole(2, 10_000), default=TUNE.popsize, metavar="P",
+                   help="candidates per generation")
+    p.add_argument("--sigma", type=_number(0, 1, open_low=True), default=TUNE.sigma,
+                   help="initial step, in units of each parameter's range")
+    p.add_argument("--workers", type=_whole(1, 256), default=TUNE.workers, metavar="N",
+                   help="worker processes")
     p.add_argument("--out", required=True, metavar="DIR")
     p.add_argument("--resume", action="store_true", help="continue the search saved in DIR")
 
 
 def cmd_tune(args) -> int:
     from .tune import tune
-    try:
-        seeds = tuple(int(k) for k in args.seeds.split(","))
-    except ValueError:
-        raise NetspecError([Diagnostic("bad-value", f"--seeds {args.seeds!r}: expected "
-                                       "comma-separated whole numbers", None)]) from None
+    seeds = args.seeds
     request = TuneRequest(
         network=str(args.file), behaviour=args.behaviour, out=args.out, scene=args.scene,
         slope_deg=args.slope_deg, duration_s=args.duration, seeds=seeds,
         params=tuple(n.strip() for n in args.params.split(",")) if args.params else None,
         objective=args.objective, aggregate=args.aggregate, generations=args.generations,
         popsize=args.popsize, sigma=args.sigma, workers=args.workers, resume=args.resume)
-    result = tune(request)
+    bar = _Bar(request.generations * request.popsize, "candidates", "tune")
+    try:
+        result = tune(request, progress=(lambda done: bar.fraction(
+            done / (request.generations * request.popsize))) if bar.bar is not None else None)
+    finally:
+        bar.close()
     print(f"best score {result['score']:.4f} after {result['generations']} generations; "
           f"overlay: {Path(args.out) / 'overlay.yaml'}")
     return 0
@@ -413,7 +545,7 @@ COMMANDS = [
      [BEHAVIOUR, PARAM], add_simulate, cmd_simulate),
     ("render", "draw the network (graphviz): .svg, .png, .pdf or .dot", [BEHAVIOUR],
      add_render, cmd_render),
-    ("lint", "warnings for valid but likely wrong networks", [], add_check, cmd_lint),
+    ("lint", "warnings for valid but likely wrong networks", [], add_files, cmd_lint),
     ("schema", "print the JSON Schema of the network format", [], _nothing, cmd_schema),
     ("diff", "semantic diff of two networks", [], add_diff, cmd_diff),
     ("run", "closed loop in MuJoCo: metrics, time series, plots, video",
@@ -422,19 +554,35 @@ COMMANDS = [
      [SCENE], add_tune, cmd_tune),
     ("examples", "copy the shipped networks, modules and robot models into DIR", [],
      add_examples, cmd_examples),
+    ("completion", "print a shell completion script (bash, zsh or tcsh)", [],
+     lambda p: p.add_argument("shell", choices=("bash", "zsh", "tcsh")), None),
 ]
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="netspec", description="Declarative neural controllers for robots.")
+    parser = _Parser(prog="netspec", description="Declarative neural controllers for robots: "
+                     "check, draw and run networks of typed neurons (docs/format.md).",
+                     epilog="Run 'netspec COMMAND --help' for a command's options and "
+                     "examples. Exit codes: 0 ok, 1 a problem in a file or a run, 2 a usage "
+                     "error.", formatter_class=_Help)
     parser.add_argument("--version", action="version", version=f"netspec {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name, help_text, parents, add, handler in COMMANDS:
-        p = sub.add_parser(name, help=help_text, parents=parents)
+        p = sub.add_parser(name, help=help_text, description=help_text, parents=parents,
+                           formatter_class=_Help,
+                           epilog="examples:\n" + "\n".join(
+                               "  " + line for line in EXAMPLES[name].splitlines()))
         add(p)
-        p.set_defaults(handler=handler)
+        p.set_defaults(handler=handler or (lambda args, parser=parser:
+                                           _completion(parser, args.shell)))
     return parser
+
+
+def _completion(parser: argparse.ArgumentParser, shell: str) -> int:
+    import shtab
+    print(shtab.complete(parser, shell=shell))
+    return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -446,7 +594,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return args.handler(args)
     except NetspecError as exc:
         _print_diagnostics(exc.diagnostics)
-        return 1
+        usage = all(d.span is None and d.code in USAGE_CODES for d in exc.diagnostics)
+        return 2 if usage else 1
+    except BrokenPipeError:  # `netspec schema | head`: the reader left; say nothing
+        import os
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130

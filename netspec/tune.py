@@ -122,7 +122,7 @@ def plan(loaded, names: list[str] | None) -> tuple[list[str], list[float], list[
     return chosen, [tunable[n].lo for n in chosen], [tunable[n].hi for n in chosen]
 
 
-def tune(request: TuneRequest, log=print) -> dict:
+def tune(request: TuneRequest, log=print, progress=None) -> dict:
     """Check the request, run (or resume) the search, write the overlay; returns the best."""
     from .pipeline import load
     from .robot.trial import Controller, check_config
@@ -139,11 +139,12 @@ def tune(request: TuneRequest, log=print) -> dict:
                   objective, request.aggregate)
     start = [network.parameters[n] for n in names]
     return run_tune(job, start, Path(request.out), request.generations, request.popsize,
-                    request.sigma, request.workers, request.resume, log)
+                    request.sigma, request.workers, request.resume, log, progress)
 
 
 def run_tune(job: TuneJob, start: list[float], out: Path, generations: int, popsize: int,
-             sigma: float, workers: int, resume: bool, log=print) -> dict:
+             sigma: float, workers: int, resume: bool, log=print, progress=None) -> dict:
+    """`progress(candidates_done)` is called after every scored candidate, if given."""
     import cma
     out.mkdir(parents=True, exist_ok=True)
     state_file = out / "state.pkl"
@@ -166,13 +167,19 @@ def run_tune(job: TuneJob, start: list[float], out: Path, generations: int, pops
         best = {"score": -math.inf, "u": u0}
         with history.open("w", newline="") as fh:
             csv.writer(fh).writerow(["generation", "candidate", "score", *job.names])
+    done = 0
     ctx = get_context("spawn")
     with ctx.Pool(workers, initializer=_init, initargs=(job,)) as pool:
         for _ in range(generations):
             if es.stop():
                 break
             candidates = es.ask()
-            scores = pool.map(_evaluate, [list(map(float, c)) for c in candidates])
+            scores = []
+            for s_ in pool.imap(_evaluate, [list(map(float, c)) for c in candidates]):
+                scores.append(s_)
+                done += 1
+                if progress is not None:
+                    progress(done)
             es.tell(candidates, [-s for s in scores])  # cma minimises
             gen = es.countiter
             with history.open("a", newline="") as fh:

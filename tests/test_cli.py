@@ -58,15 +58,16 @@ def test_simulate_behaviour_and_set(root, tmp_path, capsys):
 
 def test_simulate_mistakes_are_diagnostics(root, tmp_path, capsys):
     net = str(root / "networks" / "dung_beetle.yaml")
+    # mistakes on the command line are usage errors: exit 2, as argparse's own
     assert main(["simulate", net, "--steps", "5", "--out", str(tmp_path / "a"),
-                 "--behaviour", "forward_walkin"]) == 1
+                 "--behaviour", "forward_walkin"]) == 2
     err = capsys.readouterr().err
     assert "unknown-behaviour" in err and "did you mean 'forward_walking'" in err
     assert main(["simulate", net, "--steps", "5", "--out", str(tmp_path / "b"),
-                 "--param", "MJ=1"]) == 1
+                 "--param", "MJ=1"]) == 2
     assert "did you mean 'MI'" in capsys.readouterr().err
     assert main(["simulate", net, "--steps", "5", "--out", str(tmp_path / "c"),
-                 "--set", "CPG.C3=1"]) == 1
+                 "--set", "CPG.C3=1"]) == 2
     assert "unknown-neuron" in capsys.readouterr().err
     assert not (tmp_path / "a").exists() and not (tmp_path / "c").exists()
 
@@ -77,3 +78,44 @@ def test_check_many_files_reports_each(root, capsys):
     assert main(["check", good, bad]) == 1
     captured = capsys.readouterr()
     assert "ok" in captured.out and "unknown-neuron" in captured.err
+
+
+@pytest.mark.parametrize("command", ["check", "info", "simulate", "render", "lint", "schema",
+                                     "diff", "run", "tune", "examples", "completion"])
+def test_every_command_help_has_an_example(command, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main([command, "--help"])
+    assert exc.value.code == 0
+    out = capsys.readouterr().out
+    assert "examples:\n  netspec " + command in out
+
+
+def test_help_shows_the_defaults(capsys):
+    with pytest.raises(SystemExit):
+        main(["run", "--help"])
+    out = " ".join(capsys.readouterr().out.split())  # help text wraps lines
+    assert "(default: dung_beetle)" in out and "(default: 120.0)" in out
+    assert "(default: None)" not in out
+
+
+def test_check_formats_json_and_github(root, capsys):
+    bad = str(root / "tests" / "data" / "invalid" / "05_unknown_neuron.yaml")
+    assert main(["check", bad, "--format", "json"]) == 1
+    report = json.loads(capsys.readouterr().out)
+    (d,) = report["diagnostics"]
+    assert (d["file"], d["line"], d["col"], d["code"]) == (bad, 9, 20, "unknown-neuron")
+    assert report["failed"] == [bad] and report["ok"] is False
+    assert main(["check", bad, "--format", "github"]) == 1
+    line = capsys.readouterr().out.strip()
+    assert line.startswith(f"::error file={bad},line=9,col=20,title=netspec unknown-neuron::")
+
+
+def test_completion_and_a_closed_pipe(tmp_path):
+    import subprocess
+    import sys
+    comp = subprocess.run([sys.executable, "-m", "netspec", "completion", "bash"],
+                          capture_output=True, text=True)
+    assert comp.returncode == 0 and "netspec" in comp.stdout and "simulate" in comp.stdout
+    pipe = subprocess.run(f"{sys.executable} -m netspec schema | head -1", shell=True,
+                          capture_output=True, text=True)
+    assert pipe.stdout == "{\n" and pipe.stderr == ""

@@ -81,9 +81,16 @@ def test_instances_and_their_parameters(tmp_path, root):
 def test_diff_cli_text_and_diagram(tmp_path, capsys):
     a, b = pair(tmp_path, A.replace("weight: g}", "weight: -g}").replace("g: 1", "g: 1.5"))
     out = tmp_path / "diff.svg"
-    assert main(["diff", str(a), str(b), "-o", str(out)]) == 0
+    assert main(["diff", str(a), str(b), "-o", str(out)]) == 1  # as diff(1): they differ
     text = capsys.readouterr().out
     assert "~ synapse C1 -> M: weight 1 -> -1.5" in text
     assert "0 added, 0 removed, 2 changed" in text
     svg = out.read_text()
     assert "#f46d43" in svg  # the changed synapse drawn in the change colour
+
+
+def test_diff_cli_exit_status_is_diffs(tmp_path, capsys):
+    """0 when the networks are the same (after resolving), 1 when they differ."""
+    a, b = pair(tmp_path, A.replace("weight: 1.4}", "weight: 0.7 * 2}"))
+    assert main(["diff", str(a), str(b)]) == 0
+    assert "no semantic differences" in capsys.readouterr().out

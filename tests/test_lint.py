@@ -87,6 +87,6 @@ def test_shipped_networks_lint_clean(path):
 def test_lint_cli_prints_warnings_and_exits_0(tmp_path, capsys):
     _, p = run(tmp_path, "neurons:\n  - {id: A, type: tanh}\n")
     assert main(["lint", str(p)]) == 0
-    err = capsys.readouterr().err
-    assert f"{p}:5:10: warning[unreachable-neuron]" in err
+    out = capsys.readouterr().out  # findings are the command's output: stdout
+    assert f"{p}:5:10: warning[unreachable-neuron]" in out
     assert main(["check", str(p)]) == 0  # warnings never change check's exit code

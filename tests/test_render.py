@@ -90,7 +90,7 @@ def test_real_rendering(root, tmp_path, suffix, magic, capsys):
 
 def test_bad_format_is_a_diagnostic(root, tmp_path, capsys):
     assert main(["render", str(root / "networks" / "so2_oscillator.yaml"), "-o",
-                 str(tmp_path / "x.jpeg")]) == 1
+                 str(tmp_path / "x.jpeg")]) == 2  # a usage error
     assert "bad-format" in capsys.readouterr().err
 
 

@@ -227,13 +227,23 @@ def test_run_cli_ball_scene_plots_inclination(tmp_path, capsys):
 @pytest.mark.parametrize("args,code", [
     (["--scene", "ballflat"], "unknown-scene"),
     (["--behaviour", "walk"], "unknown-behaviour"),
-    (["--slope-deg", "45", "--scene", "slope"], "bad-value"),
-    (["--duration", "0"], "bad-value"),
 ])
 def test_run_cli_mistakes(tmp_path, capsys, args, code):
-    assert main(["run", str(NET), "--out", str(tmp_path / "x"), *args]) == 1
+    """Option values the network or the scene list refuses: usage errors (exit 2)."""
+    assert main(["run", str(NET), "--out", str(tmp_path / "x"), *args]) == 2
     err = capsys.readouterr().err
     assert f"error[{code}]" in err and "Traceback" not in err
+    assert not (tmp_path / "x").exists()
+
+
+@pytest.mark.parametrize("args", [["--slope-deg", "45", "--scene", "slope"],
+                                  ["--duration", "0"], ["--duration", "nan"],
+                                  ["--seed", "-1"]])
+def test_run_cli_bad_option_values_are_usage_errors(tmp_path, capsys, args):
+    with pytest.raises(SystemExit) as exc:
+        main(["run", str(NET), "--out", str(tmp_path / "x"), *args])
+    assert exc.value.code == 2
+    assert "error: argument" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
 
 
