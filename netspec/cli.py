@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from . import __version__
-from .diagnostics import Diagnostic, NetspecError, did_you_mean, format_diagnostic
+from .diagnostics import MAX_SHOWN, Diagnostic, NetspecError, did_you_mean, format_diagnostic
 from .extras import require
 from .run import RunRequest
 from .tune import TuneRequest
@@ -150,17 +150,24 @@ def _scene_options(p):
 
 # --- commands ------------------------------------------------------------------------------
 
-def _print_diagnostics(diagnostics: Sequence[Diagnostic], stream=None) -> None:
+def _print_diagnostics(diagnostics: Sequence[Diagnostic], stream=None, dropped: int = 0
+                       ) -> None:
+    """The first MAX_SHOWN diagnostics, compiler-style, then how many more there were; source
+    lines come from the same bounded reader as the files themselves."""
+    from .lang.source import read_bytes
     stream = stream or sys.stderr
     cache: dict[str, list[str]] = {}
-    for d in diagnostics:
+    for d in diagnostics[:MAX_SHOWN]:
         if d.span is not None and d.span.file not in cache:
             try:
-                cache[d.span.file] = Path(d.span.file).read_text("utf-8",
-                                                                 errors="replace").splitlines()
-            except OSError:
+                cache[d.span.file] = read_bytes(d.span.file).decode(
+                    "utf-8", errors="replace").splitlines()
+            except NetspecError:
                 cache[d.span.file] = []
         print(format_diagnostic(d, cache), file=stream)
+    more = len(diagnostics) - MAX_SHOWN + dropped
+    if more > 0:
+        print(f"... and {more} more", file=stream)
 
 
 def _load(path: str, params=None):
@@ -174,7 +181,7 @@ def _load_each(files, failed: list):
         try:
             network = _load(file)
         except NetspecError as exc:
-            _print_diagnostics(exc.diagnostics)
+            _print_diagnostics(exc.diagnostics, dropped=exc.dropped)
             failed.append(file)
             continue
         yield file, network
@@ -226,7 +233,7 @@ def cmd_check(args) -> int:
         except NetspecError as exc:
             failed.append(file)
             if args.format == "text":
-                _print_diagnostics(exc.diagnostics)
+                _print_diagnostics(exc.diagnostics, dropped=exc.dropped)
             elif args.format == "github":
                 for d in exc.diagnostics:
                     print(_github(d))
@@ -593,7 +600,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return args.handler(args)
     except NetspecError as exc:
-        _print_diagnostics(exc.diagnostics)
+        _print_diagnostics(exc.diagnostics, dropped=exc.dropped)
         usage = all(d.span is None and d.code in USAGE_CODES for d in exc.diagnostics)
         return 2 if usage else 1
     except BrokenPipeError:  # `netspec schema | head`: the reader left; say nothing

@@ -61,40 +61,64 @@ class Diagnostic:
 
 
 class NetworkError(ValueError):
-    """Raised by any stage when the user's input is wrong; carries every diagnostic found."""
+    """Raised by any stage when the user's input is wrong; carries every diagnostic found
+    (the first MAX_KEPT of them: `dropped` counts the others)."""
 
-    def __init__(self, diagnostics: Iterable[Diagnostic]):
+    def __init__(self, diagnostics: Iterable[Diagnostic], dropped: int = 0):
         self.diagnostics: list[Diagnostic] = list(diagnostics)
-        super().__init__("\n".join(format_diagnostic(d) for d in self.diagnostics))
+        self.dropped = dropped
+        super().__init__("\n".join(format_diagnostic(d) for d in self.diagnostics[:MAX_SHOWN]))
 
 
 NetspecError = NetworkError  # the name the stages use; `NetworkError` is the public one
 
 
+MAX_KEPT = 200  # diagnostics a stage keeps (the CLI shows the first MAX_SHOWN)
+MAX_SHOWN = 50
+
+
 @dataclass
 class Collector:
-    """Gathers diagnostics during a stage; `raise_if_errors` stops before the next stage."""
+    """Gathers diagnostics during a stage; `raise_if_errors` stops before the next stage.
+
+    It keeps the first MAX_KEPT and counts the rest (`dropped`), so a file with thousands of
+    mistakes costs linear time: a hint may be a callable (a did-you-mean), computed only for
+    a diagnostic that is kept.
+    """
 
     diagnostics: list[Diagnostic] = field(default_factory=list)
+    dropped: int = 0
+    errors: int = 0
+
+    def _add(self, code, message, span, path, hint, severity) -> None:
+        if severity == "error":
+            self.errors += 1
+        if len(self.diagnostics) >= MAX_KEPT:
+            self.dropped += 1
+            return
+        if callable(hint):
+            hint = hint()
+        self.diagnostics.append(Diagnostic(code, message, span, path, hint, severity))
 
     def error(self, code: str, message: str, span: SourceSpan | None = None, *,
-              path: str = "", hint: str | None = None) -> None:
-        self.diagnostics.append(Diagnostic(code, message, span, path, hint, "error"))
+              path: str = "", hint=None) -> None:
+        self._add(code, message, span, path, hint, "error")
 
     def warning(self, code: str, message: str, span: SourceSpan | None = None, *,
-                path: str = "", hint: str | None = None) -> None:
-        self.diagnostics.append(Diagnostic(code, message, span, path, hint, "warning"))
+                path: str = "", hint=None) -> None:
+        self._add(code, message, span, path, hint, "warning")
 
     def extend(self, diagnostics: Iterable[Diagnostic]) -> None:
-        self.diagnostics.extend(diagnostics)
+        for d in diagnostics:
+            self._add(d.code, d.message, d.span, d.path, d.hint, d.severity)
 
     @property
     def has_errors(self) -> bool:
-        return any(d.severity == "error" for d in self.diagnostics)
+        return self.errors > 0
 
     def raise_if_errors(self) -> None:
         if self.has_errors:
-            raise NetspecError(self.diagnostics)
+            raise NetspecError(self.diagnostics, dropped=self.dropped)
 
 
 def close_matches(name: str, candidates: Iterable[str]) -> list[str]:
@@ -132,6 +156,20 @@ def _one_edit(a: str, b: str) -> bool:
     return any(b[:i] + b[i + 1:] == a for i in range(len(b)))
 
 
+WINDOW = 100  # characters of a source line shown around the column
+
+
+def _window(text: str, col: int) -> tuple[str, int]:
+    """At most WINDOW characters of a line around `col` (1-based), and col within them."""
+    text = "".join(c if c.isprintable() else " " for c in text)  # no terminal escapes
+    if len(text) <= WINDOW:
+        return text, min(col, len(text) + 1)
+    start = max(0, min(col - 1 - WINDOW // 2, len(text) - WINDOW))
+    shown = text[start:start + WINDOW]
+    prefix, suffix = ("... " if start else ""), (" ..." if start + WINDOW < len(text) else "")
+    return prefix + shown + suffix, col - start + len(prefix)
+
+
 def format_diagnostic(diag: Diagnostic, source_lines: dict[str, list[str]] | None = None) -> str:
     """Render one diagnostic: location, severity, code, message, source line, caret, hint."""
     loc = "<command line>"
@@ -142,15 +180,14 @@ def format_diagnostic(diag: Diagnostic, source_lines: dict[str, list[str]] | Non
     if diag.span is not None and source_lines is not None:
         lines = source_lines.get(diag.span.file)
         if lines and 1 <= diag.span.line <= len(lines):
-            text = lines[diag.span.line - 1].rstrip("\n").expandtabs(1)
-            if len(text) > 200:
-                text = text[:200] + " ..."
+            text, col = _window(lines[diag.span.line - 1].rstrip("\n").expandtabs(1),
+                                diag.span.col)
             width = 1
             if diag.span.end_col is not None and diag.span.end_col > diag.span.col:
                 width = diag.span.end_col - diag.span.col
-            width = max(1, min(width, max(1, len(text) - diag.span.col + 1)))
+            width = max(1, min(width, max(1, len(text) - col + 1)))
             out.append("    " + text)
-            out.append("    " + " " * (diag.span.col - 1) + "^" + "~" * (width - 1))
+            out.append("    " + " " * (col - 1) + "^" + "~" * (width - 1))
     if diag.hint:
         out.append(f"  hint: {diag.hint}")
     return "\n".join(out)

@@ -56,17 +56,25 @@ def parse(text: str) -> IR:
     except SyntaxError as exc:
         offset = lead + max(0, (exc.offset or 1) - 1)
         raise ExprError(f"cannot parse expression {text.strip()!r}", offset) from None
-    except (RecursionError, MemoryError, ValueError):
+    except ValueError:  # e.g. an integer literal past Python's digit limit
+        raise ExprError("a number in the expression is too long") from None
+    except (RecursionError, MemoryError):
         raise ExprError("expression is too deeply nested") from None
-    return _lower(tree.body, lead)
+    try:
+        return _lower(tree.body, lead)
+    except RecursionError:
+        raise ExprError("expression is too deeply nested") from None
 
 
 def _lower(node: ast.AST, lead: int) -> IR:
     col = lead + getattr(node, "col_offset", 0)
     if isinstance(node, ast.Constant):
         if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
-            raise ExprError(f"{node.value!r} is not a number", col)
-        value = float(node.value)
+            raise ExprError(f"{str(node.value)[:40]!r} is not a number", col)
+        try:
+            value = float(node.value)
+        except OverflowError:
+            raise ExprError("number is too large", col, "not-finite") from None
         if not math.isfinite(value):
             raise ExprError("number is not finite", col, "not-finite")
         return ("num", value)
@@ -93,6 +101,44 @@ def _lower(node: ast.AST, lead: int) -> IR:
     what = type(node).__name__
     raise ExprError(f"{what} is not allowed in an expression (only numbers, parameters, "
                     "+ - * / **, parentheses and named functions)", col)
+
+
+MAX_TERMS = 10_000   # an expression after parameter substitution, counted as a tree
+MAX_NESTING = 200
+
+
+def measure(ir: IR) -> tuple[int, int]:
+    """(terms, nesting) of an IR as a tree, in time linear in its *shared* size: module
+    parameters substituted into each other share sub-expressions, and a chain of 40 of them
+    each using the previous twice is 2^40 terms long; callers refuse such IR before walking
+    it (evaluate, free_params and substitute are recursive over the tree)."""
+    memo: dict[int, tuple[int, int]] = {}
+    stack = [(ir, False)]
+    while stack:
+        node, done = stack.pop()
+        key = id(node)
+        if key in memo:
+            continue
+        kids = _children(node)
+        if not done:
+            stack.append((node, True))
+            stack.extend((k, False) for k in kids if id(k) not in memo)
+            continue
+        size = 1 + sum(memo[id(k)][0] for k in kids)
+        depth = 1 + max((memo[id(k)][1] for k in kids), default=0)
+        memo[key] = (min(size, 2**62), depth)
+    return memo[id(ir)]
+
+
+def _children(ir: IR) -> tuple:
+    kind = ir[0]
+    if kind in ("num", "param"):
+        return ()
+    if kind == "neg":
+        return (ir[1],)
+    if kind == "bin":
+        return (ir[2], ir[3])
+    return tuple(ir[2])
 
 
 def free_params(ir: IR) -> frozenset[str]:

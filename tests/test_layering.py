@@ -19,7 +19,7 @@ ALLOWED = {
     "expr": set(),
     "ir": {"expr", "diagnostics"},
     "neurons": {"ir", "expr", "diagnostics"},
-    "lang": {"neurons", "ir", "expr", "diagnostics"},
+    "lang": {"neurons", "ir", "expr", "diagnostics", "shipped"},
     "engine": {"neurons", "ir", "expr", "diagnostics"},
     "robot": {"engine", "neurons", "ir", "expr", "diagnostics", "extras"},
     "artifacts": {"__init__"},

@@ -27,7 +27,7 @@ from .. import expr, neurons
 from ..diagnostics import Collector, SourceSpan, did_you_mean
 from ..ir import InstanceInfo, Parameter, PrimitiveNeuron, ResolvedNetwork, ResolvedSynapse, Value
 from . import sections
-from .modules import ModuleDef, ModuleLoader
+from .modules import ModuleDef, ModuleLoader, Roots
 from .source import Node
 from .spec import Instance, ModuleSpec, NetworkSpec
 
@@ -40,15 +40,17 @@ class Scope:
     targets: dict[str, str] = field(default_factory=dict)
     ids: dict[str, SourceSpan | None] = field(default_factory=dict)
     notes: dict[str, str] = field(default_factory=dict)  # ref -> why it cannot be used
+    broken: set[str] = field(default_factory=set)  # instances of modules that failed to load
 
 
 class Resolver:
-    def __init__(self, diag: Collector):
+    def __init__(self, diag: Collector, roots: Roots):
         self.diag = diag
+        self.roots = roots
         self.neurons: list[PrimitiveNeuron] = []
         self.synapses: list[ResolvedSynapse] = []
         self.instances: list[InstanceInfo] = []
-        self.modules = ModuleLoader()
+        self.modules = ModuleLoader(roots)
         self.network_params: dict[str, float] = {}
         self.used: set[str] = set()  # network parameters some value refers to
         self.dt = 1.0
@@ -62,9 +64,16 @@ class Resolver:
         if missing:
             name = sorted(missing)[0]
             self.diag.error("undefined-parameter", f"{what}: undefined parameter {name!r}", span,
-                            hint=did_you_mean(name, scope) or "declare it under 'parameters:'")
+                            hint=lambda: did_you_mean(name, scope) or "declare it under 'parameters:'")
             return None
         ir = expr.substitute(raw.ir, scope)
+        terms, nesting = expr.measure(ir)
+        if terms > expr.MAX_TERMS or nesting > expr.MAX_NESTING:
+            self.diag.error("too-complex", f"{what}: with the module parameters it uses "
+                            f"substituted, this value is an expression of {terms} terms nested "
+                            f"{nesting} deep (limits {expr.MAX_TERMS} and {expr.MAX_NESTING})",
+                            span, hint="define the chain as network parameters, or simplify it")
+            return None
         self.used |= expr.free_params(ir)
         try:
             value = expr.evaluate(ir, self.network_params)
@@ -192,11 +201,14 @@ class Resolver:
         span = node.at(path + ("id",))[0]
         if not self.claim(scope, inst.id, span):
             return
+        if inst.module in defs and defs[inst.module] is None:
+            scope.broken.add(inst.id)  # its module's file failed: reported once, at `file:`
+            return
         mdef = defs.get(inst.module)
         if mdef is None:
             self.diag.error("unknown-module", f"no module named {inst.module!r}",
                             node.at(path + ("module",))[0],
-                            hint=did_you_mean(inst.module, defs) or "declare it under 'modules:'")
+                            hint=lambda: did_you_mean(inst.module, defs) or "declare it under 'modules:'")
             return
         if mdef.key in stack:
             self.diag.error("module-cycle", f"module {inst.module!r} instantiates itself "
@@ -209,7 +221,7 @@ class Resolver:
             if key not in mdef.body.parameters:
                 self.diag.error("unknown-parameter", f"module {inst.module!r} has no parameter "
                                 f"{key!r}", node.key_at(path + ("parameters", key)),
-                                hint=did_you_mean(key, mdef.body.parameters) or
+                                hint=lambda: did_you_mean(key, mdef.body.parameters) or
                                 "this module takes no parameters")
         values: dict[str, float] = {}
         ok = True
@@ -248,7 +260,7 @@ class Resolver:
             if prim is None:
                 self.diag.error("unknown-neuron", f"{kind} port {port!r} refers to {ref!r}, "
                                 f"which module {mdef.name!r} does not declare",
-                                mdef.node.at((kind, port))[0], hint=did_you_mean(ref, table))
+                                mdef.node.at((kind, port))[0], hint=lambda: did_you_mean(ref, table))
                 continue
             out[port] = prim
         return out
@@ -259,6 +271,8 @@ class Resolver:
             return table[ref]
         span = node.at(path)[0]
         head, _, rest = ref.partition(".")
+        if head in scope.broken:
+            return None  # a port of an instance whose module failed to load: no second error
         if ref in scope.notes or (rest and head in scope.notes and
                                   any(k.startswith(head + ".") for k in table)):
             ports = sorted(k.split(".", 1)[1] for k in table if k.startswith(head + "."))
@@ -277,7 +291,7 @@ class Resolver:
                             f"(it is an {'input' if role == 'source' else 'output'} port)", span)
             return None
         self.diag.error("unknown-neuron", f"no neuron or port named {ref!r}", span,
-                        hint=did_you_mean(ref, table))
+                        hint=lambda: did_you_mean(ref, table))
         return None
 
 
@@ -316,7 +330,7 @@ def _behaviours(spec: NetworkSpec, node: Node, top: Scope, r: Resolver,
             prim = top.targets.get(ref)
             if prim is None:
                 diag.error("unknown-neuron", f"behaviour {bname!r}: no neuron named {ref!r}",
-                           node.key_at(path), hint=did_you_mean(ref, top.targets))
+                           node.key_at(path), hint=lambda: did_you_mean(ref, top.targets))
                 continue
             v = r.value(raw, scope, node, path, f"behaviour {bname}")
             if v is not None:
@@ -327,14 +341,14 @@ def _behaviours(spec: NetworkSpec, node: Node, top: Scope, r: Resolver,
     if spec.default_behaviour is not None and spec.default_behaviour not in spec.behaviours:
         diag.error("unknown-behaviour", f"default_behaviour {spec.default_behaviour!r} is not "
                    "declared", node.at(("default_behaviour",))[0],
-                   hint=did_you_mean(spec.default_behaviour, spec.behaviours))
+                   hint=lambda: did_you_mean(spec.default_behaviour, spec.behaviours))
     return behaviours, docs, directions
 
 
 def resolve(spec: NetworkSpec | ModuleSpec, node: Node, file: str) -> ResolvedNetwork:
     """Expand and resolve a parsed file; raises `NetworkError` with every problem found."""
     diag = Collector()
-    r = Resolver(diag)
+    r = Resolver(diag, Roots.of(file))
     is_module = isinstance(spec, ModuleSpec)
     net_params, scope = _network_parameters(spec, node, r, diag)
     rate = 1.0

@@ -27,7 +27,7 @@ def robot(spec: NetworkSpec, node: Node, file: str, top, r, scope_ir, diag: Coll
         prim = top.sources.get(ref)
         if prim is None:
             diag.error("unknown-neuron", f"robot.motors: no neuron named {ref!r}",
-                       node.key_at(path), hint=did_you_mean(ref, top.sources))
+                       node.key_at(path), hint=lambda: did_you_mean(ref, top.sources))
             continue
         lo = r.value(mb.range_deg[0], scope_ir, node, path + ("range_deg", 0), "range_deg")
         hi = r.value(mb.range_deg[1], scope_ir, node, path + ("range_deg", 1), "range_deg")
@@ -61,14 +61,18 @@ def robot(spec: NetworkSpec, node: Node, file: str, top, r, scope_ir, diag: Coll
         prim = top.targets.get(ref)
         if prim is None:
             diag.error("unknown-neuron", f"robot.inputs: no neuron named {ref!r}",
-                       node.key_at(("robot", "inputs", ref)), hint=did_you_mean(ref, top.targets))
+                       node.key_at(("robot", "inputs", ref)), hint=lambda: did_you_mean(ref, top.targets))
         elif sig not in names:
             diag.error("unknown-signal", f"robot.inputs.{ref}: no signal named {sig!r}",
-                       node.at(("robot", "inputs", ref))[0], hint=did_you_mean(sig, names))
+                       node.at(("robot", "inputs", ref))[0], hint=lambda: did_you_mean(sig, names))
         else:
             inputs[prim] = sig
-    model_dir = str((Path(file).parent / rb.model).resolve())
-    if not Path(model_dir, "scene.xml").is_file():
+    found, why = r.roots.find(Path(file).parent, rb.model)
+    model_dir = str(found) if found is not None else str(Path(file).parent / rb.model)
+    if why is not None:
+        diag.error("model-outside", f"robot.model {rb.model!r} refused: {why}",
+                   node.at(("robot", "model"))[0])
+    elif found is None or not (found / "scene.xml").is_file():
         diag.error("model-not-found", f"robot.model {rb.model!r}: no scene.xml in {model_dir}",
                    node.at(("robot", "model"))[0])
     return RobotMap(model_dir, tuple(motors), tuple(signals), inputs, node.at(("robot",))[0])
@@ -85,12 +89,12 @@ def switches(spec: NetworkSpec, node: Node, r, scope_ir, diag: Collector
         for key, name in (("from", sw.from_), ("to", sw.to)):
             if name not in spec.behaviours:
                 diag.error("unknown-behaviour", f"switches[{i}].{key}: no behaviour {name!r}",
-                           node.at(path + (key,))[0], hint=did_you_mean(name, spec.behaviours))
+                           node.at(path + (key,))[0], hint=lambda: did_you_mean(name, spec.behaviours))
                 ok = False
         if sw.signal not in signals:
             diag.error("unknown-signal", f"switches[{i}].signal: no signal {sw.signal!r} under "
                        "robot.signals", node.at(path + ("signal",))[0],
-                       hint=did_you_mean(sw.signal, signals))
+                       hint=lambda: did_you_mean(sw.signal, signals))
             ok = False
         limits = {}
         for key in ("above", "below"):
@@ -112,7 +116,7 @@ def tunable(spec: NetworkSpec, node: Node, r, diag: Collector) -> tuple[TunableP
         span = node.key_at(("tunable", name))
         if name not in r.network_params:
             diag.error("undefined-parameter", f"tunable: no parameter named {name!r}", span,
-                       hint=did_you_mean(name, r.network_params))
+                       hint=lambda: did_you_mean(name, r.network_params))
             continue
         value = r.network_params[name]
         if not t.min <= value <= t.max:

@@ -9,13 +9,22 @@ Contract:
   * rejects duplicate keys, files over `MAX_BYTES`, non-UTF-8 text, empty documents, more than
     one document, nesting deeper than `MAX_DEPTH` and alias expansion past `MAX_NODES` (an alias
     bomb is refused after a bounded amount of work, not expanded);
-  * implicit timestamps are not resolved (a date stays a string).
-It raises `NetspecError` and knows nothing of networks.
+  * plain scalars follow the YAML 1.2 core schema, as editors do: only true/false are
+    booleans (`on`, `no`, `y` stay strings), integers are decimal, 0o octal or 0x hex, no
+    sexagesimal `1:20`, no `1_000`, and dates stay strings; an integer beyond 64 bits and a
+    value its tag cannot hold (`!!int abc`, `!!bool maybe`, `!!map` on a scalar) are errors at
+    their node;
+  * `read_bytes(path)` is the one way netspec reads a file: regular files only (a FIFO or a
+    device is refused before it is opened for reading), size checked before reading.
+It raises `NetworkError` and knows nothing of networks.
 """
 
 from __future__ import annotations
 
 import math
+import os
+import re
+import stat
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Union
@@ -35,14 +44,25 @@ _CORE_TAGS = {
 }
 
 
+_T = "tag:yaml.org,2002:"
+# the YAML 1.2 core schema's plain scalars (https://yaml.org/spec/1.2.2/#1032-tag-resolution)
+_NULL = re.compile(r"^(?:~|null|Null|NULL|)$")
+_BOOL = re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$")
+_INT = re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$")
+_FLOAT = re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+                    r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$")
+INT_MAX_DIGITS = 20  # a 64-bit integer has at most 19 digits
+
+
 class _Loader(yaml.SafeLoader):
-    """SafeLoader without the implicit timestamp resolver."""
+    """SafeLoader composing with the YAML 1.2 core schema's resolvers instead of 1.1's."""
 
 
-_Loader.yaml_implicit_resolvers = {
-    first: [(tag, rx) for tag, rx in resolvers if tag != "tag:yaml.org,2002:timestamp"]
-    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
-}
+_Loader.yaml_implicit_resolvers = {}
+for _tag, _rx, _first in ((_T + "bool", _BOOL, "tTfF"), (_T + "int", _INT, "-+0123456789"),
+                          (_T + "float", _FLOAT, "-+0123456789."),
+                          (_T + "null", _NULL, ["~", "n", "N", ""])):
+    _Loader.add_implicit_resolver(_tag, _rx, list(_first))
 
 Scalar = Union[str, int, float, bool, None]
 
@@ -111,6 +131,35 @@ def _fail(code: str, message: str, span: SourceSpan | None, hint: str | None = N
     return NetspecError([Diagnostic(code, message, span, hint=hint)])
 
 
+def read_bytes(path: str | Path, limit: int = MAX_BYTES) -> bytes:
+    """A regular file's bytes, at most `limit` + 1 of them (so the caller can tell "too large"):
+    directories, FIFOs, devices and sockets are refused before any blocking open, and a file
+    that says it is larger than `limit` is refused before it is read."""
+    p = Path(path)
+    try:
+        st = os.stat(p)
+    except FileNotFoundError:
+        raise _fail("file-not-found", f"no such file: {p}", None) from None
+    except (OSError, ValueError, RuntimeError) as exc:
+        raise _fail("file-unreadable", f"cannot read {p}: "
+                    f"{getattr(exc, 'strerror', None) or exc}", None) from None
+    if stat.S_ISDIR(st.st_mode):
+        raise _fail("file-not-found", f"{p} is a directory, not a file", None)
+    if not stat.S_ISREG(st.st_mode):
+        raise _fail("file-unreadable", f"{p} is not a regular file (a pipe, device or socket)",
+                    None)
+    if st.st_size > limit:
+        raise _fail("file-too-large", f"{p} is {st.st_size} bytes; the limit is {limit}",
+                    SourceSpan(str(path), 1, 1))
+    try:
+        # O_NONBLOCK: a file swapped for a FIFO after the stat still cannot block the open
+        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        with os.fdopen(fd, "rb") as fh:
+            return fh.read(limit + 1)
+    except OSError as exc:
+        raise _fail("file-unreadable", f"cannot read {p}: {exc.strerror}", None) from None
+
+
 def load_text(data: bytes | str, file: str) -> Node:
     """Parse one YAML document into a `Node` tree, or raise `NetspecError`."""
     if isinstance(data, bytes):
@@ -161,18 +210,51 @@ def load_text(data: bytes | str, file: str) -> Node:
 
 
 def load_file(path: str | Path) -> Node:
-    """Read and parse a YAML file; a missing or unreadable file is a `NetspecError` too."""
-    p = Path(path)
-    try:
-        with p.open("rb") as fh:
-            data = fh.read(MAX_BYTES + 1)
-    except FileNotFoundError:
-        raise _fail("file-not-found", f"no such file: {p}", None) from None
-    except IsADirectoryError:
-        raise _fail("file-not-found", f"{p} is a directory, not a file", None) from None
-    except OSError as exc:
-        raise _fail("file-unreadable", f"cannot read {p}: {exc.strerror}", None) from None
-    return load_text(data, str(path))
+    """Read and parse a YAML file; a missing or unreadable file is a `NetworkError` too."""
+    return load_text(read_bytes(path), str(path))
+
+
+def _scalar(node: yaml.ScalarNode, span: SourceSpan) -> Any:
+    """A scalar's value by its (resolved or explicit) core-schema tag; never constructs
+    anything else, and an explicit tag its text cannot satisfy is an error at the node."""
+    text, tag = node.value, node.tag
+    if tag == _T + "str":
+        return text
+    if tag == _T + "null":
+        if not _NULL.match(text):
+            raise _fail("bad-value", f"{text!r} is not null", span)
+        return None
+    if tag == _T + "bool":
+        if not _BOOL.match(text):
+            raise _fail("bad-value", f"{text!r} is not a boolean (true or false)", span)
+        return text.lower() == "true"
+    if tag == _T + "int":
+        if not _INT.match(text):
+            raise _fail("bad-value", f"{text!r} is not an integer", span)
+        digits = text.lstrip("+-")
+        if len(digits) > INT_MAX_DIGITS:
+            raise _fail("bad-value", f"integer with {len(digits)} digits is beyond 64 bits",
+                        span)
+        base = 16 if digits.startswith("0x") else 8 if digits.startswith("0o") else 10
+        value = int(digits[2:] if base != 10 else digits, base)
+        value = -value if text.startswith("-") else value
+        if not -2**63 <= value < 2**64:
+            raise _fail("bad-value", f"integer {text} is beyond 64 bits", span)
+        return value
+    if tag == _T + "float":
+        if not _FLOAT.match(text):
+            raise _fail("bad-value", f"{text!r} is not a number", span)
+        lowered = text.lower()
+        if lowered.endswith(".inf"):
+            return -math.inf if lowered.startswith("-") else math.inf
+        if lowered.endswith(".nan"):
+            return math.nan
+        return float(text)  # may be inf for 1e999: the spec stage reports non-finite values
+    raise _fail("unsupported-tag", f"tag {_short(tag)} cannot be a scalar here", span)
+
+
+def _short(tag: str) -> str:
+    return "!!" + tag[len(_T):] if tag.startswith(_T) else repr(tag)
 
 
 class _Converter:
@@ -181,7 +263,6 @@ class _Converter:
     def __init__(self, file: str):
         self.file = file
         self.count = 0
-        self.constructor = yaml.constructor.SafeConstructor()
 
     def convert(self, node: yaml.Node, depth: int = 0) -> Node:
         self.count += 1
@@ -196,13 +277,16 @@ class _Converter:
             raise _fail("unsupported-tag", f"tag {node.tag!r} is not allowed; netspec files use "
                         "plain YAML values only", span)
         if isinstance(node, yaml.MappingNode):
+            if node.tag != _T + "map":
+                raise _fail("unsupported-tag", f"tag {_short(node.tag)} cannot be a mapping", span)
             return self._mapping(node, span, depth)
         if isinstance(node, yaml.SequenceNode):
+            if node.tag != _T + "seq":
+                raise _fail("unsupported-tag", f"tag {_short(node.tag)} cannot be a list", span)
             return Node([self.convert(item, depth + 1) for item in node.value], span)
-        value = self.constructor.construct_object(node, deep=True)
-        if isinstance(value, float) and not math.isfinite(value):
-            pass  # kept: the spec stage reports non-finite numbers with their field name
-        return Node(value, span, style=node.style)
+        if node.tag in (_T + "map", _T + "seq"):
+            raise _fail("unsupported-tag", f"tag {_short(node.tag)} cannot be a plain value", span)
+        return Node(_scalar(node, span), span, style=node.style)
 
     def _mapping(self, node: yaml.MappingNode, span: SourceSpan, depth: int) -> Node:
         items: dict[str, Node] = {}
@@ -214,8 +298,11 @@ class _Converter:
                             "write the keys out", key_span)
             if not isinstance(key_node, yaml.ScalarNode):
                 raise _fail("bad-key", "mapping keys must be plain strings", key_span)
-            key = self.constructor.construct_object(key_node)
-            if key is None or isinstance(key, (list, dict)):
+            if key_node.tag not in _CORE_TAGS:
+                raise _fail("unsupported-tag", f"tag {key_node.tag!r} is not allowed; netspec "
+                            "files use plain YAML values only", key_span)
+            key = _scalar(key_node, key_span)
+            if key is None:
                 raise _fail("bad-key", "mapping keys must be plain strings", key_span)
             key = str(key) if not isinstance(key, bool) else str(key).lower()
             if key in items:
