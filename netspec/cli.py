@@ -9,7 +9,6 @@ from `RunRequest` / `TuneRequest`. Heavy libraries load only in the commands tha
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import math
 import sys
@@ -273,8 +272,6 @@ def add_simulate(p):
 
 
 def cmd_simulate(args) -> int:
-    from .artifacts import atomic_write, manifest, write_json
-    from .engine import Engine
     network = _load(args.file, dict(args.params))
     net = network.compile()
     inputs: dict[str, float] = {}
@@ -300,27 +297,10 @@ def cmd_simulate(args) -> int:
         raise NetspecError(problems)
     if args.plot is not None:
         require("simulate --plot", "matplotlib")
-    trace = Engine(net).run(args.steps, inputs=inputs)
+    from .simulate import simulate
+    panels = _plot_panels(network, plot_names) if args.plot is not None else None
+    written = simulate(network, inputs, args.steps, args.out, behaviour=behaviour, panels=panels)
     out = Path(args.out)
-
-    def write_csv(fh):
-        w = csv.writer(fh, lineterminator="\n")
-        w.writerow(["step", *trace.names])
-        for k, row in enumerate(trace.to_numpy().tolist()):
-            w.writerow([k, *(repr(v) for v in row)])
-
-    atomic_write(out / "traces.csv", write_csv)
-    written = ["traces.csv"]
-    if args.plot is not None:
-        from .views.plots import plot_traces
-        panels = _plot_panels(network, plot_names)
-        title = f"{net.name}" + (f", behaviour {behaviour}" if behaviour else "")
-        plot_traces(out / "traces.png", trace.to_numpy(), trace.names, panels, net.rate_hz,
-                    title)
-        written.append("traces.png")
-    write_json(out / "manifest.json", manifest(
-        network.path, command="simulate", behaviour=behaviour, inputs=inputs,
-        parameters=network.parameters, steps=args.steps, files=written + ["manifest.json"]))
     print(f"wrote {', '.join(str(out / w) for w in written)} ({args.steps} steps, "
           f"{net.n} neurons)")
     return 0

@@ -12,7 +12,6 @@ CLI prints `summary(outcome)`.
 from __future__ import annotations
 
 import os
-import shutil
 import sys
 import time
 from collections.abc import Callable
@@ -23,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from . import extras, shipped
-from .artifacts import atomic_write, manifest, write_json
+from .artifacts import FreshDir, atomic_write, manifest, write_json
 from .diagnostics import Diagnostic, NetspecError
 from .robot.trial import RunConfig
 
@@ -72,18 +71,33 @@ def _checked(request: RunRequest):
     cfg = RunConfig(behaviour=behaviour, scene=request.scene, slope_deg=request.slope_deg,
                     duration_s=request.duration_s, seed=request.seed)
     check_config(ctl, cfg)
+    if cfg.duration_s * network.rate_hz < 1:
+        raise NetspecError([Diagnostic("bad-value", f"--duration {cfg.duration_s:g}: shorter "
+                                       f"than one network step (1/{network.rate_hz:g} s)", None)])
     stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
     out = Path(request.out or f"runs/{stamp}-{behaviour}-{request.scene}-seed{request.seed}")
-    if out.exists() and any(out.iterdir()):
-        raise NetspecError([Diagnostic("output-exists", f"--out {out}: the directory exists and "
-                                       "is not empty; runs write into a fresh directory", None)])
-    if request.video and not request.video.endswith(".mp4"):
-        raise NetspecError([Diagnostic("bad-format", f"--video {request.video}: expected a .mp4 "
-                                       "file name", None)])
+    if request.video:
+        _check_video(Path(request.video))
     if request.viewer and not os.environ.get("DISPLAY") and sys.platform.startswith("linux"):
         raise NetspecError([Diagnostic("no-display", "--viewer needs a display (DISPLAY is not "
                                        "set)", None, hint="use --video OUT.mp4 instead")])
     return network, ctl, cfg, out
+
+
+def _check_video(video: Path) -> None:
+    """Before the run: a .mp4 name, in a folder that exists, not over an existing file."""
+    problem = None
+    if video.suffix != ".mp4":
+        problem = ("bad-format", f"--video {video}: expected a .mp4 file name")
+    elif video.exists() or video.is_symlink():
+        problem = ("output-exists", f"--video {video}: the file exists; videos are never "
+                   "overwritten")
+    elif not video.parent.is_dir():
+        problem = ("output-unwritable", f"--video {video}: no folder {video.parent}")
+    elif not os.access(video.parent, os.W_OK):
+        problem = ("output-unwritable", f"--video {video}: {video.parent} is not writable")
+    if problem:
+        raise NetspecError([Diagnostic(*problem, None)])
 
 
 def run(request: RunRequest, progress: Callable[[float], None] | None = None) -> RunOutcome:
@@ -92,9 +106,18 @@ def run(request: RunRequest, progress: Callable[[float], None] | None = None) ->
         os.environ["MUJOCO_GL"] = "egl"  # must be set before mujoco is imported
     from .robot.trial import SimulationError, simulate_robot
     from .robot.video import Video, Viewer
-    partial = out.with_name(out.name + ".partial")
-    shutil.rmtree(partial, ignore_errors=True)
-    partial.mkdir(parents=True)
+    fresh = FreshDir(out)
+    try:
+        return _run(request, network, ctl, cfg, fresh, progress, SimulationError,
+                    simulate_robot, Video, Viewer)
+    except BaseException:
+        fresh.discard()  # ours, never the user's: nothing half-written is left behind
+        raise
+
+
+def _run(request, network, ctl, cfg, fresh, progress, SimulationError, simulate_robot, Video,
+         Viewer) -> RunOutcome:
+    out, partial = fresh.out, fresh.partial
     video = Video(request.video, partial) if request.video else None
     viewer = Viewer() if request.viewer else None
     callbacks = [c for c in (video, viewer) if c is not None]
@@ -105,7 +128,6 @@ def run(request: RunRequest, progress: Callable[[float], None] | None = None) ->
     try:
         result = simulate_robot(ctl, cfg)
     except SimulationError as exc:
-        shutil.rmtree(partial, ignore_errors=True)
         raise NetspecError([Diagnostic("simulation-unstable", str(exc), None,
                                        hint="nothing was written; check the model and the "
                                             "binding ranges")]) from None
@@ -129,9 +151,7 @@ def run(request: RunRequest, progress: Callable[[float], None] | None = None) ->
         parameters=network.parameters, overlay=request.overlay, mujoco=mujoco.__version__,
         model_dir=ctl.robot.model_dir, wall_time_s=round(wall, 3),
         real_time_factor=round(cfg.duration_s / wall, 1), files=files + ["manifest.json"]))
-    if out.exists():
-        out.rmdir()
-    partial.rename(out)
+    fresh.publish()
     return RunOutcome(request, cfg.behaviour, out, result.metrics, wall, tuple(files))
 
 
@@ -147,6 +167,11 @@ def summary(outcome: RunOutcome) -> str:
                      f"{m['ball_uphill_m']:.3f} m; switches: "
                      + (", ".join(f"{s['from']} -> {s['to']} at {s['time_s']:.1f} s"
                                   for s in m["behaviour_switches"]) or "none"))
+    outside = m.get("motor_outputs_outside_range") or {}
+    if outside.get("ticks"):
+        lines.append(f"  warning: motor outputs left [-1, 1] on {outside['ticks']} network steps "
+                     f"(max |output| {outside['max_abs']:.3g}): the joints were commanded past "
+                     "their binding ranges (clip the motor neurons?)")
     lines.append(f"  success: {m['success']}   ({outcome.wall_s:.1f} s wall, "
                  f"{r.duration_s / outcome.wall_s:.0f}x real time) -> {outcome.out}/")
     return "\n".join(lines)

@@ -247,6 +247,7 @@ class Trial:
         fed_from = [signal_names.index(sig) for sig in binding.input_signals]
         inputs = self.inputs
         switches: list[dict] = []
+        outside, outside_max = 0, 0.0  # motor outputs beyond [-1, 1]
         rec = self.recorder()
         rec.allocate(ticks + 1)
         t_sim0 = data.time
@@ -279,7 +280,17 @@ class Trial:
                 for name, i in zip(binding.input_neurons, fed_from):
                     fed[name] = filtered[i]
                 engine.set_inputs(fed)
-            cmd = binding.ctrl(engine.step())
+            outputs = engine.step()
+            motor = outputs[binding.motor_index]
+            worst = float(np.abs(motor).max()) if len(motor) else 0.0
+            if worst > 1.0 + 1e-9:  # outside the range the binding maps onto the joints
+                if not np.isfinite(worst):
+                    bad = binding.motor_names[int(np.argmax(~np.isfinite(motor)))]
+                    raise SimulationError(data.time - t_sim0, f"motor neuron {bad!r} output "
+                                          "is not finite")
+                outside += 1
+                outside_max = max(outside_max, worst)
+            cmd = binding.ctrl(outputs)
             if k < cfg.blend_steps:
                 alpha = (k + 1) / cfg.blend_steps
                 cmd = self.neutral_cmd + alpha * (cmd - self.neutral_cmd)
@@ -305,6 +316,7 @@ class Trial:
         metrics = measure(rec, self.scene, switches, behaviour=cfg.behaviour,
                           scene_name=cfg.scene, seed=cfg.seed, direction=self.direction,
                           yaw0=self.yaw0, rate=rate, legs=self.legs)
+        metrics["motor_outputs_outside_range"] = {"ticks": outside, "max_abs": outside_max}
         substeps = tuple(substep_edges[k + 1] - substep_edges[k] for k in range(ticks))
         return RunResult(metrics, rec.columns, rec.series, switches, binding.joint_names,
                          self.scene, loop_wall, start_state, substeps)

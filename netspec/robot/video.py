@@ -55,8 +55,13 @@ class Video:
 
     def finish(self, out_dir: Path) -> str:
         self.close()
-        self.target.parent.mkdir(parents=True, exist_ok=True)
-        os.replace(self.tmp, self.target)
+        try:  # a hard link fails, rather than replaces, if the name was taken meanwhile
+            os.link(self.tmp, self.target)
+        except FileExistsError:
+            raise NetspecError([Diagnostic("output-exists", f"--video {self.target}: a file of "
+                                           "that name appeared during the run; the video was "
+                                           "not written", None)]) from None
+        os.unlink(self.tmp)
         return str(self.target)
 
 
