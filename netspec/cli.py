@@ -474,7 +474,10 @@ def add_tune(p):
     p.add_argument("--workers", type=_whole(1, 256), default=TUNE.workers, metavar="N",
                    help="worker processes")
     p.add_argument("--out", required=True, metavar="DIR")
-    p.add_argument("--resume", action="store_true", help="continue the search saved in DIR")
+    p.add_argument("--resume", action="store_true", help="continue the search saved in DIR "
+                   "(up to --generations in all)")
+    p.add_argument("--force", action="store_true", help="start over in a DIR an earlier "
+                   "search used (its files are replaced)")
 
 
 def cmd_tune(args) -> int:
@@ -485,7 +488,8 @@ def cmd_tune(args) -> int:
         slope_deg=args.slope_deg, duration_s=args.duration, seeds=seeds,
         params=tuple(n.strip() for n in args.params.split(",")) if args.params else None,
         objective=args.objective, aggregate=args.aggregate, generations=args.generations,
-        popsize=args.popsize, sigma=args.sigma, workers=args.workers, resume=args.resume)
+        popsize=args.popsize, sigma=args.sigma, workers=args.workers, resume=args.resume,
+        force=args.force)
     bar = _Bar(request.generations * request.popsize, "candidates", "tune")
     try:
         result = tune(request, progress=(lambda done: bar.fraction(

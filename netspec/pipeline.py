@@ -9,6 +9,7 @@ defaults, so everything downstream uses them. `load_overlay` reads a `netspec tu
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
@@ -111,20 +112,24 @@ def loads(text: str, name: str = "<string>", params: Mapping[str, float] | None 
     return _pipeline(load_text(text, name), name, params)
 
 
-def load_overlay(path: str) -> dict[str, float]:
-    """Parameter values from an overlay file written by `netspec tune`."""
+def load_overlay(path: str, network_name: str) -> dict[str, float]:
+    """Parameter values from an overlay file written by `netspec tune`, for the network
+    called `network_name` (an overlay names its network: `overlay_of`)."""
     node = load_file(path)
     data = node.plain()
     if not isinstance(data, dict) or not isinstance(data.get("parameters"), dict):
         raise NetspecError([Diagnostic("bad-overlay", "an overlay is a mapping with "
                                        "'parameters: {NAME: value}'", node.span)])
+    of = data.get("overlay_of")
+    if of is not None and of != network_name:
+        raise NetspecError([Diagnostic(
+            "overlay-mismatch", f"this overlay is for network {of!r}, not {network_name!r}",
+            node.at(("overlay_of",))[0], hint="use it with the network it was tuned for")])
     out = {}
     for key, value in data["parameters"].items():
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                not math.isfinite(value):
             raise NetspecError([Diagnostic("bad-overlay", f"overlay parameter {key!r}: expected "
-                                           "a number", node.at(("parameters", key))[0])])
+                                           "a finite number", node.at(("parameters", key))[0])])
         out[key] = float(value)
     return out
-
-
-__all__ = ["Network", "load", "load_overlay", "loads"]

@@ -63,7 +63,13 @@ def _checked(request: RunRequest):
     from .robot.trial import Controller, check_config
     extras.require("netspec run", "mujoco", "matplotlib",
                    *(["imageio_ffmpeg"] if request.video else []))
-    params = load_overlay(request.overlay) if request.overlay else {}
+    params = {}
+    if request.overlay:
+        params = load_overlay(request.overlay, load(request.file).name)
+        unknown = sorted(set(params) - set(load(request.file).parameters))
+        if unknown:
+            raise NetspecError([Diagnostic("bad-overlay", f"--overlay {request.overlay}: the "
+                                           f"network has no parameter {unknown[0]!r}", None)])
     params.update(request.params)
     network = load(request.file, params or None)
     ctl = Controller.of(network)

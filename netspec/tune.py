@@ -1,11 +1,18 @@
 """`netspec tune`: CMA-ES over the parameters a network marks `tunable`, scored by run metrics.
 
-Contract: `tune(TuneRequest)` runs the search. It runs in a normalised box (each parameter's [min, max] mapped to [0, 1]),
-starts from the network's current values, scores every candidate on several seeds with
-`netspec.robot` trials (in parallel worker processes), and after each generation saves its state to
-OUT/state.pkl and appends OUT/history.csv, so `--resume` continues where it stopped. The best
-values found are written as a YAML overlay (OUT/overlay.yaml) for review; the network file is
-never edited. Use the overlay with `netspec run FILE --overlay OUT/overlay.yaml`.
+Contract: `tune(TuneRequest)` runs the search in a normalised box (each parameter's [min, max]
+mapped to [0, 1]), from the network's current values, scoring every candidate on several seeds
+with `netspec.robot` trials in worker processes. After each generation it writes, atomically
+and together, OUT/search.json (the settings and every generation's candidates, scores and
+errors: plain JSON, never a pickle) and OUT/history.csv (the same, as a table). `--resume`
+rebuilds the search by replaying search.json into a fresh CMA-ES with the same seed (the
+strategy is deterministic, so the replay reproduces its state exactly) and continues up to
+`--generations` in total; a kill at any moment loses at most the generation under way, and the
+resumed search equals an uninterrupted one. A candidate whose trial fails (an invalid value, an
+unstable simulation, anything) scores FAILED_SCORE with its error recorded; it never stalls the
+pool. A used OUT is refused unless `--resume` (or `--force`, which starts over). The best values
+go to OUT/overlay.yaml for review; the network file is never edited. Use the overlay with
+`netspec run FILE --overlay OUT/overlay.yaml`.
 
 Objectives (higher is better; a fall costs 1 per seed):
   distance   travel the behaviour's way, minus twice the lateral deviation (walking)
@@ -16,9 +23,10 @@ Seeds are combined by `--aggregate` min (default: the worst seed must be good) o
 from __future__ import annotations
 
 import csv
+import io
+import json
 import math
-import pickle
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from multiprocessing import get_context
 from pathlib import Path
 
@@ -30,6 +38,7 @@ from .diagnostics import Diagnostic, NetspecError, did_you_mean
 from .robot.trial import RunConfig
 
 OBJECTIVES = ("distance", "ball")
+FAILED_SCORE = -10.0  # a candidate whose trial could not run (also an unstable simulation)
 
 
 _TRIAL = RunConfig(behaviour="")  # scene and slope defaults come from the trial
@@ -54,6 +63,7 @@ class TuneRequest:
     sigma: float = 0.1
     workers: int = 2
     resume: bool = False
+    force: bool = False                     # start over in a used OUT
 
 
 @dataclass(frozen=True)
@@ -88,12 +98,20 @@ def _init(job: TuneJob) -> None:
     _WORKER["job"] = job
 
 
-def _evaluate(u: list[float]) -> float:
+def _evaluate(u: list[float]) -> tuple[float, str | None]:
+    """(score, error): never raises, so no exception has to cross the process boundary."""
+    try:
+        return _score(u), None
+    except Exception as exc:  # a failed candidate is data, not a crash of the search
+        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        return FAILED_SCORE, f"{type(exc).__name__}: {text}"[:300]
+
+
+def _score(u: list[float]) -> float:
     from .pipeline import load
     from .robot.trial import SimulationError, simulate_robot
     job: TuneJob = _WORKER["job"]
-    params = {n: lo + min(1.0, max(0.0, x)) * (hi - lo)
-              for n, lo, hi, x in zip(job.names, job.lo, job.hi, u)}
+    params = {n: _real(job, k, x) for k, (n, x) in enumerate(zip(job.names, u))}
     loaded = load(job.network, params)
     direction = loaded.resolved.behaviour_direction.get(job.behaviour, 1)
     scores = []
@@ -104,7 +122,7 @@ def _evaluate(u: list[float]) -> float:
             m = simulate_robot(loaded, cfg).metrics
             scores.append(score(m, job.objective, direction))
         except SimulationError:
-            scores.append(-10.0)
+            scores.append(FAILED_SCORE)
     return float(min(scores) if job.aggregate == "min" else np.mean(scores))
 
 
@@ -139,70 +157,115 @@ def tune(request: TuneRequest, log=print, progress=None) -> dict:
                   objective, request.aggregate)
     start = [network.parameters[n] for n in names]
     return run_tune(job, start, Path(request.out), request.generations, request.popsize,
-                    request.sigma, request.workers, request.resume, log, progress)
+                    request.sigma, request.workers, request.resume, log, progress,
+                    force=request.force)
+
+
+def _settings(job: TuneJob, start, popsize: int, sigma: float) -> dict:
+    return {"job": asdict(job), "start": [float(x) for x in start], "popsize": popsize,
+            "sigma": sigma, "cma_seed": 1}
+
+
+def _open_search(out: Path, settings: dict, resume: bool, force: bool) -> list[dict]:
+    """The generations already done (resume) or none; refuses to mix or overwrite."""
+    state = out / "search.json"
+    used = out.exists() and (not out.is_dir() or any(out.iterdir()))
+    if not resume:
+        if used and not force:
+            raise NetspecError([Diagnostic(
+                "output-exists", f"--out {out}: already used by a search", None,
+                hint="--resume continues it, --force starts over, or choose a new folder")])
+        return []
+    if not state.is_file():
+        raise NetspecError([Diagnostic("nothing-to-resume", f"--resume: no {state}", None)])
+    try:
+        saved = json.loads(state.read_text())
+        generations = saved["generations"]
+        same = saved["settings"] == json.loads(json.dumps(settings))
+    except (ValueError, KeyError, TypeError, OSError):
+        raise NetspecError([Diagnostic("bad-state", f"--resume: {state} is not a search this "
+                                       "netspec wrote", None)]) from None
+    if not same:
+        raise NetspecError([Diagnostic("resume-mismatch", f"--resume: {state} was made with "
+                                       "other settings (network, parameters, scene, seeds, "
+                                       "objective, popsize or sigma)", None)])
+    return generations
+
+
+def _save(out: Path, job: TuneJob, settings: dict, generations: list[dict]) -> None:
+    """search.json and history.csv, each written atomically, the history derived from it."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["generation", "candidate", "score", *job.names, "error"])
+    for g in generations:
+        for i, (c, s_, e) in enumerate(zip(g["candidates"], g["scores"], g["errors"])):
+            w.writerow([g["generation"], i, f"{s_:.6g}",
+                        *(f"{_real(job, k, x):.6g}" for k, x in enumerate(c)), e or ""])
+    atomic_write(out / "search.json", lambda fh: json.dump(
+        {"settings": settings, "generations": generations}, fh, indent=1))
+    atomic_write(out / "history.csv", lambda fh: fh.write(buf.getvalue()))
 
 
 def run_tune(job: TuneJob, start: list[float], out: Path, generations: int, popsize: int,
-             sigma: float, workers: int, resume: bool, log=print, progress=None) -> dict:
+             sigma: float, workers: int, resume: bool, log=print, progress=None, *,
+             force: bool = False) -> dict:
     """`progress(candidates_done)` is called after every scored candidate, if given."""
     import cma
+
+    from .pipeline import load
+    network_name = load(job.network).name
+    settings = _settings(job, start, popsize, sigma)
+    done_gens = _open_search(out, settings, resume, force)
     out.mkdir(parents=True, exist_ok=True)
-    state_file = out / "state.pkl"
-    history = out / "history.csv"
-    if resume:
-        if not state_file.exists():
-            raise NetspecError([Diagnostic("nothing-to-resume", f"--resume: no {state_file}",
-                                           None)])
-        with state_file.open("rb") as fh:
-            saved = pickle.load(fh)
-        if saved["job"] != job:
-            raise NetspecError([Diagnostic("resume-mismatch", f"--resume: {state_file} was made "
-                                           "with other settings (network, parameters, scene, "
-                                           "seeds or objective)", None)])
-        es, best = saved["es"], saved["best"]
-    else:
-        u0 = [(v - lo) / (hi - lo) for v, lo, hi in zip(start, job.lo, job.hi)]
+    u0 = [(v - lo) / (hi - lo) for v, lo, hi in zip(start, job.lo, job.hi)]
+    try:
         es = cma.CMAEvolutionStrategy(u0, sigma, {"bounds": [0, 1], "popsize": popsize,
-                                                  "seed": 1, "verbose": -9})
-        best = {"score": -math.inf, "u": u0}
-        with history.open("w", newline="") as fh:
-            csv.writer(fh).writerow(["generation", "candidate", "score", *job.names])
-    done = 0
+                                                  "seed": settings["cma_seed"], "verbose": -9})
+    except (ValueError, ArithmeticError) as exc:  # e.g. a step too large for the box
+        raise NetspecError([Diagnostic("bad-value", f"CMA-ES cannot start with --sigma "
+                                       f"{sigma:g} on {len(u0)} parameter(s): {exc}", None,
+                                       hint="try a smaller --sigma (0.1-0.3)")]) from None
+    for g in done_gens:  # replay: the same seed asks the same candidates again
+        asked = es.ask()
+        if not np.allclose(np.array(asked), np.array(g["candidates"]), rtol=0, atol=1e-12):
+            raise NetspecError([Diagnostic("resume-mismatch", f"--resume: {out / 'search.json'}"
+                                           " does not replay (another cma version?)", None)])
+        es.tell(asked, [-s_ for s_ in g["scores"]])  # cma minimises
+    done = sum(len(g["candidates"]) for g in done_gens)
     ctx = get_context("spawn")
     with ctx.Pool(workers, initializer=_init, initargs=(job,)) as pool:
-        for _ in range(generations):
-            if es.stop():
-                break
+        while es.countiter < generations and not es.stop():
             candidates = es.ask()
-            scores = []
-            for s_ in pool.imap(_evaluate, [list(map(float, c)) for c in candidates]):
-                scores.append(s_)
+            results = []
+            for r in pool.imap(_evaluate, [list(map(float, c)) for c in candidates]):
+                results.append(r)
                 done += 1
                 if progress is not None:
                     progress(done)
-            es.tell(candidates, [-s for s in scores])  # cma minimises
-            gen = es.countiter
-            with history.open("a", newline="") as fh:
-                w = csv.writer(fh)
-                for i, (c, s) in enumerate(zip(candidates, scores)):
-                    w.writerow([gen, i, f"{s:.6g}", *(f"{_real(job, k, x):.6g}"
-                                                       for k, x in enumerate(c))])
-            k = int(np.argmax(scores))
-            if scores[k] > best["score"]:
-                best = {"score": float(scores[k]), "u": list(map(float, candidates[k]))}
-            atomic_write(state_file, lambda fh: pickle.dump({"job": job, "es": es,
-                                                             "best": best}, fh), mode="wb")
-            log(f"generation {gen}: best {max(scores):.4f}, best so far {best['score']:.4f}")
-    values = {n: _real(job, k, x) for k, (n, x) in enumerate(zip(job.names, best["u"]))}
-    _write_overlay(out / "overlay.yaml", job, values, best["score"], es.countiter)
-    return {"score": best["score"], "parameters": values, "generations": es.countiter}
+            scores = [r[0] for r in results]
+            es.tell(candidates, [-s_ for s_ in scores])
+            done_gens.append({"generation": es.countiter,
+                              "candidates": [list(map(float, c)) for c in candidates],
+                              "scores": scores, "errors": [r[1] for r in results]})
+            _save(out, job, settings, done_gens)
+            best = max(s_ for g in done_gens for s_ in g["scores"])
+            log(f"generation {es.countiter}: best {max(scores):.4f}, best so far {best:.4f}")
+    score_best, u_best = -math.inf, u0
+    for g in done_gens:
+        for c, s_ in zip(g["candidates"], g["scores"]):
+            if s_ > score_best:
+                score_best, u_best = s_, c
+    values = {n: _real(job, k, x) for k, (n, x) in enumerate(zip(job.names, u_best))}
+    _write_overlay(out / "overlay.yaml", job, values, score_best, es.countiter, network_name)
+    return {"score": score_best, "parameters": values, "generations": es.countiter}
 
 
 def _real(job: TuneJob, k: int, u: float) -> float:
     return job.lo[k] + min(1.0, max(0.0, float(u))) * (job.hi[k] - job.lo[k])
 
 
-def _write_overlay(path: Path, job: TuneJob, values: dict, best: float, gens: int) -> None:
+def _write_overlay(path: Path, job: TuneJob, values: dict, best: float, gens: int,
+                   network_name: str) -> None:
     lines = [
         "# Parameter overlay written by `netspec tune`: review it, then use it with",
         f"#   netspec run {job.network} --overlay {path}",
@@ -211,7 +274,7 @@ def _write_overlay(path: Path, job: TuneJob, values: dict, best: float, gens: in
         + (f" {job.slope_deg:g} deg" if job.scene.endswith("slope") else "")
         + f", {job.duration_s:g} s; best score {best:.4f} after {gens} generations",
         "netspec: 1",
-        f"overlay_of: {job.network}",
+        f"overlay_of: {network_name}",
         "parameters:",
     ]
     lines += [f"  {n}: {v:.6g}" for n, v in values.items()]

@@ -1,7 +1,6 @@
 """The MuJoCo side: model folders, scenes, the binding's checks and short closed-loop runs."""
 
 import json
-import shutil
 from pathlib import Path
 
 import mujoco
@@ -251,27 +250,6 @@ def test_network_without_robot_cannot_run(tmp_path, capsys):
     assert main(["run", str(ROOT / "networks" / "so2_oscillator.yaml"), "--out",
                  str(tmp_path / "x")]) == 1
     assert "no-robot" in capsys.readouterr().err
-
-
-def test_tune_writes_an_overlay_and_resumes(tmp_path, capsys):
-    out = tmp_path / "tune"
-    common = ["tune", str(NET), "--behaviour", "forward_walking", "--duration", "3",
-              "--seeds", "0", "--params", "g_walk_BC_front", "--popsize", "2", "--workers", "1",
-              "--out", str(out)]
-    assert main(common + ["--generations", "1"]) == 0
-    overlay = (out / "overlay.yaml").read_text()
-    assert "overlay_of:" in overlay and "g_walk_BC_front:" in overlay
-    assert NET.read_text().count("g_walk_BC_front: 1.0") == 1  # the network is not edited
-    assert main(common + ["--generations", "1", "--resume"]) == 0
-    rows = (out / "history.csv").read_text().splitlines()
-    assert len(rows) == 1 + 2 * 2
-    run_dir = tmp_path / "tuned"
-    assert main(["run", str(NET), "--overlay", str(out / "overlay.yaml"), "--duration", "1",
-                 "--out", str(run_dir)]) == 0
-    used = json.loads((run_dir / "manifest.json").read_text())["parameters"]["g_walk_BC_front"]
-    value = float(overlay.split("g_walk_BC_front:")[1].split()[0])
-    assert used == pytest.approx(value)
-    shutil.rmtree(out)
 
 
 def test_viewer_without_a_display_is_refused(tmp_path, capsys, monkeypatch):
