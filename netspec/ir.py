@@ -161,7 +161,9 @@ class ResolvedNetwork:
     used_parameters: frozenset[str] = frozenset()  # every parameter some value refers to
 
     def neuron(self, name: str) -> PrimitiveNeuron:
-        for n in self.neurons:
-            if n.name == name:
-                return n
-        raise KeyError(name)
+        """The neuron called `name` (a dict built on first use: linear, not per call)."""
+        index = self.__dict__.get("_by_name")
+        if index is None:
+            index = {n.name: n for n in self.neurons}
+            object.__setattr__(self, "_by_name", index)
+        return index[name]

@@ -21,6 +21,7 @@ from .engine import CompiledNetwork, compile_network
 from .expr import Expr
 from .ir import ResolvedNetwork
 from .lang.graph import NetworkGraph, build_graph
+from .lang.graph import check as check_graph
 from .lang.parse import parse_document
 from .lang.resolve import resolve
 from .lang.source import Node, load_file, load_text
@@ -35,7 +36,6 @@ class Network:
     node: Node
     spec: NetworkSpec | ModuleSpec
     resolved: ResolvedNetwork
-    graph: NetworkGraph
 
     @property
     def name(self) -> str:
@@ -70,6 +70,11 @@ class Network:
     def compiled(self) -> CompiledNetwork:
         return compile_network(self.resolved)
 
+    @cached_property
+    def graph(self) -> NetworkGraph:
+        """The networkx graph (built on first use: only the views need it)."""
+        return build_graph(self.resolved)
+
 
 def _pipeline(node: Node, file: str, params: Mapping[str, float] | None) -> Network:
     spec = parse_document(node)
@@ -84,7 +89,8 @@ def _pipeline(node: Node, file: str, params: Mapping[str, float] | None) -> Netw
         merged.update({k: Expr.of(float(v)) for k, v in params.items()})
         spec = spec.model_copy(update={"parameters": merged})
     resolved = resolve(spec, node, file)
-    return Network(file, node, spec, resolved, build_graph(resolved))
+    check_graph(resolved)
+    return Network(file, node, spec, resolved)
 
 
 def find(path: str | Path) -> Path:

@@ -6,9 +6,13 @@ Prints, for networks/dung_beetle.yaml (N = 118 neurons incl. 4 PCPG sawtooth uni
   * the same step against a naive per-neuron Python loop (adjacency lists, math.tanh);
   * batched B = 1, 64, 1024, 16384 (Engine.advance): instance-steps/s, and the ratio to a bare
     matmul of the same shape (the engine's own (N+C+1)^2 matrix times an (N+C+1, B) state);
-  * load + check + compile time.
+  * load + check + compile time;
+  * a scaling table: networks of 100 .. 100 000 neurons with ~4 synapses each, declared
+    compactly (two populations and two projections), each measured in a fresh process:
+    check, compile, engine build and step time, and peak memory; then `scaling_exponent=X`,
+    the slope of log(step time) against log(synapses) (aim <= 1.1).
 The last line is `ratio_vs_floor=X` (single step / bare dot; target <= 2).
-Usage: python tools/bench_engine.py [--quick]
+Usage: python tools/bench_engine.py [--quick] [--scaling-only]
 """
 
 from __future__ import annotations
@@ -86,7 +90,67 @@ def naive_stepper(resolved, inputs):
     return step
 
 
+SCALING_NET = """netspec: 1
+name: scaling
+rate_hz: 100
+neurons:
+  - {{id: a, type: tanh, count: {n}, init: 0.1}}
+  - {{id: b, type: linear, count: {n}}}
+projections:
+  - {{from: a, to: b, rule: one_to_one, weight: 0.5}}
+  - {{from: b, to: a, rule: fixed_probability, p: {p}, seed: 1, weight: 0.3}}
+"""
+
+SCALING_CHILD = """
+import json, resource, sys, time
+sys.path.insert(0, {root!r})
+import netspec
+text = sys.stdin.read()
+netspec.loads("netspec: 1\\nname: w\\nrate_hz: 1\\n").compile()  # first use: plugins, schema
+t0 = time.perf_counter(); net = netspec.loads(text)
+t1 = time.perf_counter(); c = net.compile()
+t2 = time.perf_counter(); e = netspec.Engine(c)
+t3 = time.perf_counter()
+e.advance(5)
+steps, t = 0, time.perf_counter()
+while time.perf_counter() - t < 0.5 or steps < 5:
+    e.advance(); steps += 1
+step = (time.perf_counter() - t) / steps
+print(json.dumps({{"neurons": c.n, "synapses": len(net.resolved.synapses), "check": t1 - t0,
+                  "compile": t2 - t1, "engine": t3 - t2, "step": step,
+                  "sparse": type(c.W).__name__ == "CSR",
+                  "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}}))
+"""
+
+
+def scaling(sizes=(50, 500, 5000, 50000)) -> float:
+    """Populations of n + n neurons (so 100 .. 100 000 in all), ~4 synapses per neuron."""
+    import json
+    import subprocess
+    print("\nscaling (each size in a fresh process; ~4 synapses per neuron):")
+    print("  neurons  synapses   W       check (s)  compile (s)  engine (s)  step (us)  "
+          "peak RSS (MB)")
+    rows = []
+    for n in sizes:
+        text = SCALING_NET.format(n=n, p=7 / n)  # n one_to_one + ~7n random: 8n for 2n
+        proc = subprocess.run([sys.executable, "-c", SCALING_CHILD.format(root=str(ROOT))],
+                              input=text, capture_output=True, text=True, check=True)
+        r = json.loads(proc.stdout)
+        rows.append(r)
+        print(f"  {r['neurons']:7d}  {r['synapses']:8d}   {'sparse' if r['sparse'] else 'dense '}"
+              f"  {r['check']:9.3f}  {r['compile']:11.3f}  {r['engine']:10.3f}  "
+              f"{r['step'] * 1e6:9.1f}  {r['rss_mb']:13.0f}")
+    x = np.log([r["synapses"] for r in rows])
+    y = np.log([r["step"] for r in rows])
+    slope = float(np.polyfit(x, y, 1)[0])
+    print(f"scaling_exponent={slope:.2f}")
+    return slope
+
+
 def main() -> None:
+    if "--scaling-only" in sys.argv:
+        scaling()
+        return
     quick = "--quick" in sys.argv
     reps = 5 if quick else 15
     t0 = time.perf_counter()
@@ -138,6 +202,7 @@ def main() -> None:
         st = statistics.median(per_step(eng.advance, inner, r))
         print(f"  {np.dtype(dtype).name} B = {B:5d}: {B / st / 1e6:8.3f} M inst-steps/s   matmul alone "
               f"{B / mm / 1e6:8.3f} M/s   ratio {mm / st:.2f}")
+    scaling()
     print(f"\nratio_vs_floor={statistics.median(ratios):.2f}")
 
 

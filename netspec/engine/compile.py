@@ -12,7 +12,9 @@ Contract:
   * `W` is (N+1, N+1) in layout order: delay-1 weights, the bias in column N and a 1 at (N, N),
     so one matrix-vector product gives every activation (the state carries a constant 1); `W0`
     holds the zero-delay weights, evaluated level by level (`levels`, computed here without
-    networkx: level = the longest chain of zero-delay synapses into a neuron);
+    networkx: level = the longest chain of zero-delay synapses into a neuron). Both are dense
+    arrays for small networks and `sparse.CSR` above DENSE_NEURONS neurons unless dense is
+    both dense enough and small enough, so memory grows with the synapses, not N squared;
   * each group carries its type's field values as per-neuron arrays (`Group.params`);
   * values that depend on network parameters are listed in `dependent` with their expression
     IR, so an engine can evaluate them for other parameter values (per batch copy) without
@@ -29,8 +31,13 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .. import expr, neurons
+from .. import neurons
 from ..ir import Parameter, PrimitiveNeuron, ResolvedNetwork
+from .sparse import CSR
+
+DENSE_NEURONS = 512           # up to this many neurons W is always a dense array
+DENSE_MAX_BYTES = 256 * 2**20  # above it, dense only if it fits in this ...
+DENSE_MIN_DENSITY = 0.1        # ... and at least this fraction of entries is non-zero
 
 
 @dataclass(frozen=True)
@@ -69,8 +76,8 @@ class CompiledNetwork:
     layout: tuple[str, ...]                # names in layout (row) order
     row: Mapping[str, int]                 # name -> row in the layout
     groups: tuple[Group, ...]
-    W: np.ndarray                          # (N+1, N+1) delay-1 weights, bias in column N
-    W0: np.ndarray | None                  # (N, N) zero-delay weights, or None
+    W: np.ndarray | CSR                    # (N+1, N+1) delay-1 weights, bias in column N
+    W0: np.ndarray | CSR | None            # (N, N) zero-delay weights, or None
     levels: tuple[np.ndarray, ...]         # layout rows per zero-delay level 1, 2, ...
     feeds: np.ndarray                      # bool per row: has outgoing synapses
     init: np.ndarray                       # (N,) per row
@@ -106,8 +113,13 @@ class CompiledNetwork:
                   for key, values in group.params.items()}
         for k, level in enumerate(self.levels):
             arrays[f"level{k}"] = level
-        np.savez(path, meta=np.array(json.dumps(meta)), W=self.W, feeds=self.feeds,
-                 init=self.init, W0=self.W0 if self.W0 is not None else np.zeros((0, 0)),
+        for name, m in (("W", self.W), ("W0", self.W0)):
+            if isinstance(m, CSR):
+                arrays.update({f"{name}.indptr": m.indptr, f"{name}.indices": m.indices,
+                               f"{name}.data": m.data, f"{name}.shape": np.array(m.shape)})
+            elif m is not None:
+                arrays[name] = m
+        np.savez(path, meta=np.array(json.dumps(meta)), feeds=self.feeds, init=self.init,
                  **arrays)
 
     @classmethod
@@ -126,15 +138,20 @@ class CompiledNetwork:
             groups.append(Group(kind, variant, level, start, stop, MappingProxyType(params)))
         levels = tuple(_readonly(arrays[f"level{k}"]) for k in range(len(
             [k for k in arrays if k.startswith("level")])))
-        W0 = arrays["W0"] if arrays["W0"].size else None
+
+        def matrix(name):
+            if f"{name}.data" in arrays:
+                return CSR(tuple(int(x) for x in arrays[f"{name}.shape"]),
+                           *(_readonly(arrays[f"{name}.{part}"])
+                             for part in ("indptr", "indices", "data")))
+            return _readonly(arrays[name]) if name in arrays else None
         names = tuple(meta["names"])
         return cls(
             name=meta["name"], rate_hz=meta["rate_hz"], names=names,
             index=MappingProxyType({n: k for k, n in enumerate(names)}),
             types=tuple(meta["types"]), layout=tuple(meta["layout"]),
             row=MappingProxyType({n: k for k, n in enumerate(meta["layout"])}),
-            groups=tuple(groups), W=_readonly(arrays["W"]),
-            W0=None if W0 is None else _readonly(W0), levels=levels,
+            groups=tuple(groups), W=matrix("W"), W0=matrix("W0"), levels=levels,
             feeds=_readonly(arrays["feeds"]), init=_readonly(arrays["init"]),
             parameters=tuple(Parameter(n, _tuples(d), v, None) for n, d, v in meta["parameters"]),
             dependent=tuple(Dependent(t, tuple(i), _tuples(ir), nm)
@@ -196,6 +213,22 @@ def _param_arrays(members: list[PrimitiveNeuron]) -> dict[str, np.ndarray]:
     return out
 
 
+def _dense(n: int, nnz: int) -> bool:
+    if n <= DENSE_NEURONS:
+        return True
+    size = (n + 1) ** 2
+    return size * 8 <= DENSE_MAX_BYTES and nnz >= DENSE_MIN_DENSITY * size
+
+
+def _matrix(rows, cols, vals, shape, dense: bool):
+    if not dense:
+        return CSR.from_coo(rows, cols, vals, shape, keep_zeros=True)
+    m = np.zeros(shape)
+    np.add.at(m, (np.asarray(rows, dtype=np.intp), np.asarray(cols, dtype=np.intp)),
+              np.asarray(vals, dtype=float))
+    return _readonly(m)
+
+
 def compile_network(net: ResolvedNetwork) -> CompiledNetwork:
     """Lay the network out as arrays (see the module docstring)."""
     level = zero_delay_levels(net)
@@ -219,30 +252,43 @@ def compile_network(net: ResolvedNetwork) -> CompiledNetwork:
     row = {name: k for k, name in enumerate(layout)}
     N = len(layout)
 
-    W = np.zeros((N + 1, N + 1))
-    W[N, N] = 1.0
-    W0 = np.zeros((N, N)) if any(s.delay == 0 for s in net.synapses) else None
     init = np.zeros(N)
     dependent: list[Dependent] = []
+    rows, cols, vals = [N], [N], [1.0]  # delay 1 (and the bias column); then zero delay
+    rows0, cols0, vals0 = [], [], []
     for k, n in enumerate(layout_neurons):
-        W[k, N] = n.bias.value
+        if n.bias.value != 0:
+            rows.append(k)
+            cols.append(N)
+            vals.append(n.bias.value)
         init[k] = n.init.value
         if not n.bias.constant:
             dependent.append(Dependent("W", (k, N), n.bias.ir))
         if not n.init.constant:
             dependent.append(Dependent("init", (k,), n.init.ir))
-    sums: dict[tuple[str, int, int], list[tuple]] = {}
+    sums: dict[tuple[str, int, int], list] = {}
     for s in net.synapses:
         i, j = row[s.post], row[s.pre]
-        target = "W" if s.delay == 1 else "W0"
-        (W if s.delay == 1 else W0)[i, j] += s.weight.value
-        sums.setdefault((target, i, j), []).append(s.weight.ir)
-    for (target, i, j), irs in sums.items():
-        if any(expr.free_params(ir) for ir in irs):
-            total = irs[0]
-            for ir in irs[1:]:
-                total = ("bin", "+", total, ir)
-            dependent.append(Dependent(target, (i, j), total))
+        if s.delay == 1:
+            rows.append(i)
+            cols.append(j)
+            vals.append(s.weight.value)
+        else:
+            rows0.append(i)
+            cols0.append(j)
+            vals0.append(s.weight.value)
+        sums.setdefault(("W" if s.delay == 1 else "W0", i, j), []).append(s.weight)
+    for (target, i, j), weights in sums.items():
+        if all(w.constant for w in weights):
+            continue
+        total = weights[0].ir  # every synapse of the pair: the entry is their sum
+        for w in weights[1:]:
+            total = ("bin", "+", total, w.ir)
+        dependent.append(Dependent(target, (i, j), total))
+    dense = _dense(N, len(vals))
+    W = _matrix(rows, cols, vals, (N + 1, N + 1), dense)
+    W0 = _matrix(rows0, cols0, vals0, (N, N), dense) if rows0 or any(
+        s.delay == 0 for s in net.synapses) else None
     for g, group in enumerate(groups):
         for k, n in enumerate(layout_neurons[group.start:group.stop]):
             for key, v in n.params.items():
@@ -252,10 +298,7 @@ def compile_network(net: ResolvedNetwork) -> CompiledNetwork:
     top = max((g.level for g in groups), default=0)
     levels = tuple(np.array([r for g in groups if g.level == lvl for r in range(g.start, g.stop)],
                             dtype=np.intp) for lvl in range(1, top + 1))
-    _readonly(W)
     _readonly(init)
-    if W0 is not None:
-        _readonly(W0)
     declared = tuple(n.name for n in net.neurons)
     return CompiledNetwork(
         name=net.name, rate_hz=net.rate_hz, names=declared,

@@ -36,6 +36,7 @@ from .. import expr, neurons
 from ..ir import parameter_env
 from ..neurons import StepFn
 from .compile import CompiledNetwork
+from .sparse import CSR
 from .trace import Trace
 
 try:  # the raw ufunc is ~3x cheaper per call than the np.clip wrapper (performance.md 4.4)
@@ -88,8 +89,9 @@ class Engine:
             raise ValueError("float32 is for batched stepping of networks without zero-delay "
                              "synapses")
         self._general = bool(net.levels)
-        W = net.W.copy()
-        W0 = None if net.W0 is None else net.W0.copy()
+        self._sparse = isinstance(net.W, CSR)
+        W = _Entries(net.W) if self._sparse else net.W.copy()
+        W0 = net.W0 if (net.W0 is None or isinstance(net.W0, CSR)) else net.W0.copy()
         init = net.init.copy()
         group_params = [dict(g.params) for g in net.groups]
         corrections: list[tuple[int, int, np.ndarray]] = []
@@ -107,6 +109,8 @@ class Engine:
                 elif d.target == "W0":
                     if not scalar and np.ptp(v) > 0:
                         raise ValueError("per-copy parameters cannot change zero-delay weights")
+                    if isinstance(W0, CSR):
+                        W0 = _Entries(W0)
                     W0[d.index] = v if scalar else v[0]
                 elif d.target == "init":
                     init[d.index[0]] = v
@@ -121,7 +125,10 @@ class Engine:
                     group_params[g][d.name] = arr
         elif params:
             _evaluate_parameters(net, params, batch)  # still reject unknown names
-        self._W0 = W0
+        if isinstance(W0, _Entries):
+            W0 = W0.csr()
+        self._W0_levels = [W0.take_rows(level) if isinstance(W0, CSR) else W0[level]
+                           for level in net.levels] if W0 is not None else []
         self._init = init
         self._build(W, group_params, corrections)
         self.set_inputs(inputs or {})
@@ -143,15 +150,13 @@ class Engine:
                 raise ValueError(f"neuron type {group.type!r}: its kernel needs input rows, "
                                  "which zero-delay networks do not have")
             self._kernels.append(kernel)
+        own = []
         if self._general:
             size, one, off = n + 1, n, 0
             rows = np.arange(n)
-            We = W
-            used = size
         else:
             rows = 1 + np.arange(n)
             extra = 1 + n
-            own = []
             for group, kernel in zip(net.groups, self._kernels):
                 if kernel.input_rows:
                     m = group.stop - group.start
@@ -159,22 +164,31 @@ class Engine:
                     extra += m
                     own.append((group, kernel))
             size, one, off = extra, 0, 1
-            We = np.zeros((size, size))
-            We[np.ix_(rows, 1 + np.arange(n))] = W[:n, :n]
-            We[rows, one] = W[:n, n]
-            needed = net.feeds.copy()
-            for group, kernel in own:
-                r = 1 + np.arange(group.start, group.stop)
-                We[r, r] = kernel.self_weight
-                needed[group.start:group.stop] = True
-            # columns of neurons that feed nothing are zero: leave them out of the product
-            last = np.flatnonzero(needed)
-            used = 1 + (int(last[-1]) + 1 if len(last) else 0)
-        We[one, one] = 1.0
-        # a strided view would make np.dot copy; float32 halves the bytes a batched step moves
-        We = np.ascontiguousarray(We[:, :used], dtype=self.dtype)
-        self._W, self._one, self._rows, self._off, self._used = We, one, rows, off, used
-        self._bias = We[:, one].copy()
+        if self._sparse:
+            self._W, self._bvec, used = self._sparse_matrix(W, rows, size, one, off, own)
+            self._bias = self._bvec.copy()
+        else:
+            if self._general:
+                We, used = W, size
+            else:
+                We = np.zeros((size, size))
+                We[np.ix_(rows, 1 + np.arange(n))] = W[:n, :n]
+                We[rows, one] = W[:n, n]
+                needed = net.feeds.copy()
+                for group, kernel in own:
+                    r = 1 + np.arange(group.start, group.stop)
+                    We[r, r] = kernel.self_weight
+                    needed[group.start:group.stop] = True
+                # columns of neurons that feed nothing are zero: leave them out of the product
+                last = np.flatnonzero(needed)
+                used = 1 + (int(last[-1]) + 1 if len(last) else 0)
+            We[one, one] = 1.0
+            # a strided view would make np.dot copy; float32 halves the bytes a batched step
+            # moves
+            We = np.ascontiguousarray(We[:, :used], dtype=self.dtype)
+            self._W = We
+            self._bias = We[:, one].copy()
+        self._one, self._rows, self._off, self._used = one, rows, off, used
         self._own_bias = [slice(off + g.start, off + g.stop) for g, k in
                           zip(net.groups, self._kernels) if k.input_rows]
         self._corr = [(rows[i], one if j == n else off + j, delta.astype(self.dtype))
@@ -186,9 +200,29 @@ class Engine:
         self._gathered = [np.empty((n,) if not batched else (n, self.batch), self.dtype)
                           for _ in range(2)]
         self._frames = [self._frame(b) for b in self._buf]
-        fast = not (batched or self._general)
+        fast = not (batched or self._general or self._sparse)
         self._fast = self._make_fast_step() if fast else None
         self._fast_advance = self._make_fast_step(gather=False) if fast else None
+
+    def _sparse_matrix(self, W: _Entries, rows, size: int, one: int, off: int, own):
+        """The engine's matrix as CSR (state row r from state column c) and its bias column
+        as a dense vector, added after the product: inputs and kernels write into it."""
+        n = self.net.n
+        r, c, v = W.rows, W.cols, W.vals
+        is_bias = c == n
+        body = ~is_bias & (r < n)
+        bias = np.zeros(size)
+        np.add.at(bias, rows[r[is_bias & (r < n)]], v[is_bias & (r < n)])
+        bias[one] = 1.0
+        rr, cc, vv = [rows[r[body]]], [off + c[body]], [v[body]]
+        for group, kernel in own:
+            k = np.arange(group.start, group.stop)
+            rr.append(off + k)
+            cc.append(off + k)
+            vv.append(np.full(len(k), kernel.self_weight))
+        matrix = CSR.from_coo(np.concatenate(rr), np.concatenate(cc), np.concatenate(vv),
+                              (size, size), keep_zeros=True)
+        return matrix, bias.astype(self.dtype), size
 
     def _views(self, buf, group, kernel):
         out = buf[self._off + group.start:self._off + group.stop]
@@ -196,7 +230,8 @@ class Engine:
         act = buf[rows[0]:rows[-1] + 1] if kernel.input_rows and len(rows) else out
         bias = None
         if kernel.input_rows and self.batch is None:
-            bias = self._W[self._off + group.start:self._off + group.stop, self._one]
+            s = slice(self._off + group.start, self._off + group.stop)
+            bias = self._bvec[s] if self._sparse else self._W[s, self._one]
         return act, out, bias
 
     def _frame(self, buf) -> list[list]:
@@ -258,14 +293,15 @@ class Engine:
             idx.append(self._rows[self.net.row[name]])
             vals.append(value)
         one = self._one
-        keep = [self._W[s, one].copy() for s in self._own_bias] if not self._general else []
-        self._W[:, one] = self._bias
+        column = self._bvec if self._sparse else self._W[:, one]  # a view: written in place
+        keep = [column[s].copy() for s in self._own_bias] if not self._general else []
+        column[:] = self._bias
         for s, values in zip(self._own_bias, keep):
-            self._W[s, one] = values  # a kernel's own bias entries are state, not bias
+            column[s] = values  # a kernel's own bias entries are state, not bias
         self._ext_index = np.zeros(0, np.intp)
         if self.batch is None:
             for i, v in zip(idx, vals):  # constant inputs ride in the bias column: free per step
-                self._W[i, one] += float(v)
+                column[i] += float(v)
         else:
             self._ext_index = np.array(idx, dtype=np.intp)
             self._ext_values = np.array([np.broadcast_to(np.asarray(v, float), (self.batch,))
@@ -306,18 +342,22 @@ class Engine:
         nxt = 1 - self._cur
         src, dst = self._buf[self._cur], self._buf[nxt]
         frame = self._frames[nxt]
-        if self.batch is None:
+        if self._sparse:
+            self._W.matvec_into(src, dst)
+            dst += self._bvec if self.batch is None else self._bvec[:, None]
+        elif self.batch is None:
             np.dot(self._W, src[: self._used], out=dst)
         else:
             np.matmul(self._W, src[: self._used], out=dst)
+        if self.batch is not None:
             for i, j, delta in self._corr:
                 dst[i] += delta * src[j]
             if len(self._ext_index):
                 dst[self._ext_index] += self._ext_values
         for call in frame[0]:
             call()
-        for level, calls in zip(self.net.levels, frame[1:]):
-            dst[level] += self._W0[level] @ dst[: self.net.n]
+        for level, w0, calls in zip(self.net.levels, self._W0_levels, frame[1:]):
+            dst[level] += w0 @ dst[: self.net.n]
             for call in calls:
                 call()
         self.t += 1
@@ -414,6 +454,31 @@ class Engine:
         if self.batch is not None:
             data = data.transpose(0, 2, 1)
         return Trace(data, self.net.names, self.net.rate_hz, self.t - steps)
+
+
+class _Entries:
+    """A sparse matrix being prepared: its entries (COO), single entries assignable."""
+
+    def __init__(self, csr: CSR):
+        self.shape = csr.shape
+        self.rows, self.cols, self.vals = csr.coo()
+        self._where = {}
+
+    def __setitem__(self, index: tuple[int, int], value: float) -> None:
+        if not self._where:
+            self._where = {(int(i), int(j)): k for k, (i, j) in
+                           enumerate(zip(self.rows.tolist(), self.cols.tolist()))}
+        k = self._where.get((int(index[0]), int(index[1])))
+        if k is None:
+            self._where[tuple(map(int, index))] = len(self.vals)
+            self.rows = np.append(self.rows, index[0])
+            self.cols = np.append(self.cols, index[1])
+            self.vals = np.append(self.vals, value)
+        else:
+            self.vals[k] = value
+
+    def csr(self) -> CSR:
+        return CSR.from_coo(self.rows, self.cols, self.vals, self.shape, keep_zeros=True)
 
 
 def _chain(calls: tuple) -> StepFn:

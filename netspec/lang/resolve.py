@@ -26,7 +26,7 @@ from typing import Any
 from .. import expr, neurons
 from ..diagnostics import Collector, SourceSpan, did_you_mean
 from ..ir import InstanceInfo, Parameter, PrimitiveNeuron, ResolvedNetwork, ResolvedSynapse, Value
-from . import sections
+from . import projections, sections
 from .modules import ModuleDef, ModuleLoader, Roots
 from .source import Node
 from .spec import Instance, ModuleSpec, NetworkSpec
@@ -41,6 +41,7 @@ class Scope:
     ids: dict[str, SourceSpan | None] = field(default_factory=dict)
     notes: dict[str, str] = field(default_factory=dict)  # ref -> why it cannot be used
     broken: set[str] = field(default_factory=set)  # instances of modules that failed to load
+    populations: dict[str, list[str]] = field(default_factory=dict)  # id -> its neurons
 
 
 class Resolver:
@@ -107,6 +108,9 @@ class Resolver:
             if pre and post and weight:
                 self.synapses.append(ResolvedSynapse(pre, post, weight, syn.delay, instance,
                                                      node.at(path)[0]))
+        for i, proj in enumerate(getattr(body, "projections", ())):
+            projections.connect(self, proj, node, ("projections", i), file, instance, params,
+                                scope)
         return scope
 
     def claim(self, scope: Scope, ident: str, span: SourceSpan | None) -> bool:
@@ -142,11 +146,15 @@ class Resolver:
 
     def add_neuron(self, neuron: Any, node: Node, path: tuple, prefix: str, instance: str,
                    module: str | None, params: Mapping[str, tuple], scope: Scope) -> None:
+        """One neuron, or a population of `count` alike (their fields evaluated once)."""
         span = node.at(path + ("id",))[0]
         if not self.claim(scope, neuron.id, span):
             return
-        name = prefix + neuron.id
         ntype = neurons.get(neuron.type)
+        if neuron.count is not None and ntype.compound:
+            self.diag.error("bad-value", f"count: a {neuron.type} population is not supported "
+                            "(compound types are one neuron each)", node.at(path + ("count",))[0])
+            return
         bias = self.value(neuron.bias, params, node, path + ("bias",), "bias")
         init = self.value(neuron.init, params, node, path + ("init",), "init")
         values = self.fields(neuron, ntype, node, path, params)
@@ -154,7 +162,8 @@ class Resolver:
             return
         common = dict(instance=instance, module=module, span=span)
         if ntype.compound:
-            self.add_compound(ntype, neuron, name, bias, init, values, scope, common)
+            self.add_compound(ntype, neuron, prefix + neuron.id, bias, init, values, scope,
+                              common)
             return
         plain = {k: (v.value if isinstance(v, Value) else v) for k, v in values.items()}
         problems = ntype.validate(plain, init.value, self.dt)
@@ -162,10 +171,19 @@ class Resolver:
             self.diag.error("bad-value", message, node.at(path + (key,))[0])
         if problems:
             return
-        self.neurons.append(PrimitiveNeuron(name, neuron.type, bias, init, values, neuron.role,
-                                            neuron.doc, group=None, **common))
-        scope.sources[neuron.id] = name
-        scope.targets[neuron.id] = name
+        locals_ = [neuron.id] if neuron.count is None else \
+            [f"{neuron.id}[{k}]" for k in range(neuron.count)]
+        for local in locals_:
+            name = prefix + local
+            self.neurons.append(PrimitiveNeuron(name, neuron.type, bias, init, values,
+                                                neuron.role, neuron.doc, group=None, **common))
+            scope.sources[local] = name
+            scope.targets[local] = name
+        if neuron.count is not None:
+            scope.populations[neuron.id] = [prefix + m for m in locals_]
+            scope.notes[neuron.id] = (f"{neuron.id!r} is a population of {neuron.count}; refer "
+                                      f"to one neuron as '{neuron.id}[k]', or connect it whole "
+                                      "under 'projections:'")
 
     def add_compound(self, ntype: neurons.NeuronType, neuron: Any, name: str, bias: Value,
                      init: Value, values: Mapping[str, Value], scope: Scope,

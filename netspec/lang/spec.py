@@ -35,7 +35,8 @@ from .. import expr, neurons
 FORMAT_VERSION = 1
 
 IDENT = r"^[A-Za-z_][A-Za-z0-9_]*$"
-REF = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$"
+REF = r"^[A-Za-z_][A-Za-z0-9_]*(\[[0-9]+\])?(\.[A-Za-z_][A-Za-z0-9_]*(\[[0-9]+\])?)*$"
+MAX_COUNT = 1_000_000
 
 
 def _to_expr(value: Any) -> expr.Expr:
@@ -81,6 +82,8 @@ class _Model(BaseModel):
 
 class _NeuronBase(_Model):
     id: Ident
+    count: int | None = Field(None, ge=1, le=MAX_COUNT, description="a population: COUNT "
+                              "neurons named ID[0] .. ID[COUNT-1], each with these fields")
     bias: Expr = 0.0
     init: Expr = Field(0.0, description="initial output o(0)")
     role: Literal["input", "hidden", "motor", "output"] | None = Field(
@@ -159,6 +162,33 @@ class Synapse(_Model):
         1, description="1: the paper's synchronous update (uses o(t)); 0: same-step feed-forward")
 
 
+class Projection(_Model):
+    """Synapses between two populations (or single neurons) by a connectivity rule, or with
+    the weights of a matrix file beside the network (rows: targets, columns: sources)."""
+
+    from_: Ref = Field(alias="from")
+    to: Ref
+    rule: Literal["one_to_one", "all_to_all", "fixed_probability"] | None = Field(
+        None, description="how sources connect to targets (or give 'weights: FILE')")
+    weight: Expr = Field(1.0, description="the weight of every synapse (with 'weights:', a "
+                         "factor on the file's values)")
+    p: OptionalExpr = Field(None, description="fixed_probability: the chance of each pair")
+    seed: int = Field(0, ge=0, le=2**32 - 1, description="fixed_probability: the draw's seed")
+    weights: str | None = Field(None, description="a .npy or .csv matrix file (rows: targets, "
+                                "columns: sources; 0 = no synapse), relative to this file")
+    delay: Literal[0, 1] = 1
+
+    @model_validator(mode="after")
+    def _rule_or_file(self) -> Projection:
+        if (self.rule is None) == (self.weights is None):
+            raise PydanticCustomError("bad-value", "a projection needs exactly one of 'rule' or "
+                                      "'weights'")
+        if (self.rule == "fixed_probability") != (self.p is not None):
+            raise PydanticCustomError("bad-value", "'p' goes with rule fixed_probability "
+                                      "(and only with it)")
+        return self
+
+
 class Instance(_Model):
     id: Ident
     module: Ident
@@ -173,6 +203,7 @@ class _Body(_Model):
     neurons: list[Neuron] = Field(default_factory=list)
     instances: list[Instance] = Field(default_factory=list)
     synapses: list[Synapse] = Field(default_factory=list)
+    projections: list[Projection] = Field(default_factory=list)
 
 
 class ModuleDecl(_Body):

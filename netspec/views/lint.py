@@ -65,7 +65,8 @@ def lint(network: Network) -> list[Diagnostic]:
             warn("dead-end-neuron", f"{n.name!r}{what} feeds nothing", where(n),
                  hint="connect it, or mark it 'role: motor' if it drives the robot")
     oscillators = set()
-    for comp_nodes in nx.strongly_connected_components(g):
+    components = list(nx.strongly_connected_components(g))
+    for comp_nodes in components:
         if len(comp_nodes) > 1 or any(g.has_edge(v, v) for v in comp_nodes):
             oscillators |= comp_nodes
     sources = {n.name for n in net.neurons if n.role == "input"} | oscillators
@@ -84,16 +85,16 @@ def lint(network: Network) -> list[Diagnostic]:
             warn("unused-module", f"module {name!r} is declared but never instantiated",
                  network.node.key_at(("modules", name)))
 
-    _oscillators(network, warn, where)
+    _oscillators(network, components, warn, where)
     _type_checks(network, comp, warn, where, bool(ports_in))
     _mirrors(net, warn, where)
     return out
 
 
-def _oscillators(network: Network, warn, where) -> None:
+def _oscillators(network: Network, components, warn, where) -> None:
     """2-neuron loops of stateless neurons, run alone: a period note or a no-oscillation."""
-    net, g, comp = network.resolved, network.graph.graph, network.compile()
-    for comp_nodes in nx.strongly_connected_components(g):
+    net, comp = network.resolved, network.compile()
+    for comp_nodes in components:
         if len(comp_nodes) != 2:
             continue
         names = sorted(comp_nodes, key=lambda m: comp.row[m])
@@ -102,8 +103,8 @@ def _oscillators(network: Network, warn, where) -> None:
         if any(not t.stateless or "clip_lo" in n.params for t, n in zip(types, members)):
             continue
         k = [comp.row[m] for m in names]
-        W = comp.W[np.ix_(k, k)]
-        b = comp.W[k, comp.n]
+        W = np.array([[float(comp.W[i, j]) for j in k] for i in k])  # dense or sparse W
+        b = np.array([float(comp.W[i, comp.n]) for i in k])
         o = comp.init[k].copy()
         if not o.any():
             o[0] = 0.1  # a kick: a loop started at rest stays at rest
@@ -146,17 +147,25 @@ def _type_checks(network: Network, comp, warn, where, open_ports: bool) -> None:
         return
     activation = None
     if not comp.levels and not open_ports:
+        # each checked neuron's activation a(t+1) = W o(t) + b + x, from its rows of W only:
+        # memory is steps x checked neurons, whatever the network's size
         behaviour = comp.behaviours.get(comp.default_behaviour or "", {})
-        trace = Engine(comp).run(SIM_STEPS, inputs=behaviour)
-        layout = trace.columns(comp.layout)  # outputs in row order
-        ext = np.zeros(comp.n)
-        for name, v in behaviour.items():
-            ext[comp.row[name]] += v
-        state = np.hstack([layout[:-1], np.ones((SIM_STEPS, 1))])
-        activation = state @ comp.W[:comp.n].T + ext
+        rows = [comp.row[n.name] for n in checked]
+        sub = comp.W.take_rows(rows) if hasattr(comp.W, "take_rows") else comp.W[rows]
+        ext = np.array([behaviour.get(n.name, 0.0) for n in checked])
+        to_layout = np.array([comp.index[name] for name in comp.layout], dtype=np.intp)
+        engine = Engine(comp, inputs=behaviour)
+        state = np.ones(comp.n + 1)
+        activation = np.empty((SIM_STEPS, len(checked)))
+        out = engine.outputs
+        for t in range(SIM_STEPS):
+            state[:comp.n] = out[to_layout]
+            activation[t] = sub @ state + ext
+            out = engine.step()
+    index = {n.name: k for k, n in enumerate(checked)}
     dt = 1.0 / net.rate_hz
     for n in checked:
-        act = None if activation is None else activation[SIM_STEPS // 3:, comp.row[n.name]]
+        act = None if activation is None else activation[SIM_STEPS // 3:, index[n.name]]
         params = {k: (v.value if hasattr(v, "value") else v) for k, v in n.params.items()}
         found = neurons.get(n.type).lint(params, act, dt)
         if found is not None:
