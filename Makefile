@@ -13,6 +13,8 @@ $(STAMP): pyproject.toml constraints.txt
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
 	$(BIN)/pip install -q -c constraints.txt -e '.[dev]'
+	# the editor's YAML language server, which tests/test_editor.py drives over stdio
+	npm install --prefix $(VENV)/node --no-audit --no-fund --silent yaml-language-server@1.25.0
 	touch $(STAMP)
 
 # The main job: the shipped dung beetle robot walking forward on flat ground in MuJoCo (120 s),

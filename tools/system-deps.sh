@@ -4,12 +4,14 @@
 #   graphviz       the `dot` program behind `netspec render` to svg/png/pdf
 #   python3-venv   virtual environments (ensurepip) on Debian/Ubuntu
 #   EGL + Mesa     MuJoCo's offscreen rendering for `netspec run --video` (MUJOCO_GL=egl)
+#   nodejs + npm   the YAML language server the editor test drives (make test only)
 # On Debian/Ubuntu it installs them with apt-get (as root, or through sudo); elsewhere it says
 # what to install and stops.
 set -eu
 PY=${PY:-python3}
 need=""
 command -v dot >/dev/null 2>&1 || need="$need graphviz"
+command -v npm >/dev/null 2>&1 || need="$need nodejs npm"
 "$PY" -c "import ensurepip" >/dev/null 2>&1 || need="$need python3-venv"
 if command -v ldconfig >/dev/null 2>&1; then
   ldconfig -p 2>/dev/null | grep -q 'libEGL.so.1' || need="$need libegl1"

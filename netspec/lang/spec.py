@@ -155,9 +155,9 @@ def refresh() -> None:
 # --- wiring ----------------------------------------------------------------------------------
 
 class Synapse(_Model):
-    from_: Ref = Field(alias="from")
-    to: Ref
-    weight: Expr
+    from_: Ref = Field(alias="from", description="source neuron (or INSTANCE.PORT)")
+    to: Ref = Field(description="target neuron (or INSTANCE.PORT, VRN.x / VRN.y)")
+    weight: Expr = Field(description="a number, or an arithmetic expression of parameters")
     delay: Literal[0, 1] = Field(
         1, description="1: the paper's synchronous update (uses o(t)); 0: same-step feed-forward")
 
@@ -190,20 +190,28 @@ class Projection(_Model):
 
 
 class Instance(_Model):
-    id: Ident
-    module: Ident
-    parameters: dict[Ident, Expr] = Field(default_factory=dict)
-    doc: str | None = None
+    id: Ident = Field(description="the instance's name; its neurons are ID.neuron")
+    module: Ident = Field(description="a module declared under 'modules:'")
+    parameters: dict[Ident, Expr] = Field(default_factory=dict, description=(
+        "overrides of the module's parameters, evaluated in this file's scope"))
+    doc: str | None = Field(None, description="free text")
 
 
 class _Body(_Model):
-    description: str | None = None
-    parameters: dict[Ident, Expr] = Field(default_factory=dict)
-    modules: dict[Ident, ModuleDecl] = Field(default_factory=dict)
-    neurons: list[Neuron] = Field(default_factory=list)
-    instances: list[Instance] = Field(default_factory=list)
-    synapses: list[Synapse] = Field(default_factory=list)
-    projections: list[Projection] = Field(default_factory=list)
+    description: str | None = Field(None, description="free text")
+    parameters: dict[Ident, Expr] = Field(default_factory=dict, description=(
+        "named scalars: NAME: number or expression (of the parameters above it)"))
+    modules: dict[Ident, ModuleDecl] = Field(default_factory=dict, description=(
+        "modules used here: NAME: {file: relative/path.yaml}, or a module body inline"))
+    neurons: list[Neuron] = Field(default_factory=list, description=(
+        "neurons: {id, type, bias, init, role, doc, count} plus the type's own fields"))
+    instances: list[Instance] = Field(default_factory=list, description=(
+        "module instances: {id, module, parameters}; their neurons are named ID.neuron"))
+    synapses: list[Synapse] = Field(default_factory=list, description=(
+        "{from, to, weight, delay}; two synapses between the same pair add up"))
+    projections: list[Projection] = Field(default_factory=list, description=(
+        "synapses between populations by a rule (one_to_one, all_to_all, "
+        "fixed_probability) or from a weights file"))
 
 
 class ModuleDecl(_Body):
@@ -299,22 +307,28 @@ class Tunable(_Model):
 
 class NetworkSpec(_Body):
     netspec: Literal[1] = Field(description="format version")
-    name: Ident
+    name: Ident = Field(description="the network's name (an identifier)")
     rate_hz: Expr = Field(description="network update rate")
-    behaviours: dict[Ident, Behaviour] = Field(default_factory=dict)
-    default_behaviour: Ident | None = None
-    robot: RobotBinding | None = None
-    switches: list[Switch] = Field(default_factory=list)
-    tunable: dict[Ident, Tunable] = Field(default_factory=dict)
+    behaviours: dict[Ident, Behaviour] = Field(default_factory=dict, description=(
+        "named presets of external inputs (the paper's Table 1)"))
+    default_behaviour: Ident | None = Field(None, description="the behaviour used when none "
+                                            "is chosen")
+    robot: RobotBinding | None = Field(None, description="the binding to a MuJoCo model")
+    switches: list[Switch] = Field(default_factory=list, description=(
+        "sensor-driven behaviour switching rules"))
+    tunable: dict[Ident, Tunable] = Field(default_factory=dict, description=(
+        "PARAMETER: {min, max}: what netspec tune may change"))
 
 
 class ModuleSpec(_Body):
     """A module file: reusable sub-network with named ports."""
 
-    netspec: Literal[1]
-    module: Ident
-    inputs: dict[Ident, Ref] = Field(default_factory=dict)
-    outputs: dict[Ident, Ref] = Field(default_factory=dict)
+    netspec: Literal[1] = Field(description="format version")
+    module: Ident = Field(description="the module's name (an identifier)")
+    inputs: dict[Ident, Ref] = Field(default_factory=dict, description=(
+        "input ports: PORT: the neuron inside that receives synapses"))
+    outputs: dict[Ident, Ref] = Field(default_factory=dict, description=(
+        "output ports: PORT: the neuron inside that sends synapses"))
 
 
 ModuleDecl.model_rebuild()
@@ -333,6 +347,7 @@ def json_schema(types: set[str] | None = None) -> dict:
                                       by_alias=True, title="netspec file (format 1)")
     out = {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": SCHEMA_ID,
         "title": schema["title"],
         "description": "A netspec network file (with 'name') or module file (with 'module').",
         "oneOf": [refs[(NetworkSpec, "validation")], refs[(ModuleSpec, "validation")]],
@@ -344,7 +359,35 @@ def json_schema(types: set[str] | None = None) -> dict:
             if t not in types:
                 del out["$defs"][NEURON_TYPES[t].__name__]
         _drop_refs(out, dropped)
+    _no_nulls(out)
     return out
+
+
+SCHEMA_ID = "urn:netspec:schema:format-1"
+
+
+def _no_nulls(node: Any) -> None:
+    """Optional keys are simply absent in netspec files: drop the `null` branch pydantic gives
+    them (and its `default: null`), so an editor's completion never inserts `key: null`."""
+    if isinstance(node, dict):
+        props = node.get("properties")
+        if isinstance(props, dict):
+            for prop in props.values():
+                branches = prop.get("anyOf")
+                if isinstance(branches, list) and {"type": "null"} in branches:
+                    rest = [b for b in branches if b != {"type": "null"}]
+                    del prop["anyOf"]
+                    if len(rest) == 1:
+                        prop.update(rest[0])
+                    else:
+                        prop["anyOf"] = rest
+                    if "default" in prop and prop["default"] is None:
+                        del prop["default"]
+        for v in node.values():
+            _no_nulls(v)
+    elif isinstance(node, list):
+        for v in node:
+            _no_nulls(v)
 
 
 def _drop_refs(node: Any, refs: set[str]) -> None:
