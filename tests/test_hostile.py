@@ -123,3 +123,23 @@ def test_a_long_line_prints_a_bounded_error(tmp_path, capsys):
     assert main(["check", str(p)]) == 1
     err = capsys.readouterr().err
     assert len(err) < 40_000 and "... and " in err and "more" in err
+
+
+def test_nested_instances_that_multiply_are_refused_early(tmp_path):
+    """Seven 250-byte module files, each instantiating the one below ten times: 20 million
+    neurons on paper. Refused from the modules' estimated size, before any is built, at the
+    instance, as one error."""
+    (tmp_path / "m0.yaml").write_text("netspec: 1\nmodule: m0\nneurons:\n  - {id: a, type: tanh}\n"
+                                      "  - {id: b, type: tanh}\noutputs: {o: a}\n")
+    for k in range(1, 8):
+        inst = "\n".join(f"  - {{id: i{j}, module: m}}" for j in range(10))
+        (tmp_path / f"m{k}.yaml").write_text(
+            f"netspec: 1\nmodule: m{k}\nmodules:\n  m: {{file: m{k - 1}.yaml}}\ninstances:\n"
+            f"{inst}\noutputs: {{o: i0.o}}\n")
+    net = tmp_path / "net.yaml"
+    net.write_text(HEAD + "modules:\n  m: {file: m7.yaml}\ninstances:\n  - {id: X, module: m}\n")
+    from netspec.pipeline import load
+    with pytest.raises(ValueError) as exc:
+        load(net)
+    (d,) = exc.value.diagnostics
+    assert d.code == "too-large" and d.line == 7 and "expands to about" in d.message

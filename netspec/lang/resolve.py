@@ -31,6 +31,9 @@ from .modules import ModuleDef, ModuleLoader, Roots
 from .source import Node
 from .spec import Instance, ModuleSpec, NetworkSpec
 
+MAX_NEURONS = 1_000_000     # a network may expand to at most this many primitive neurons ...
+MAX_SYNAPSES = 10_000_000   # ... and synapses: nested instances grow geometrically
+
 
 @dataclass
 class Scope:
@@ -113,6 +116,49 @@ class Resolver:
                                 scope)
         return scope
 
+    def too_large(self, span) -> bool:
+        """Stop expanding (one error) once the network passes MAX_NEURONS or MAX_SYNAPSES."""
+        if getattr(self, "_stopped", False):
+            return True
+        if len(self.neurons) > MAX_NEURONS or len(self.synapses) > MAX_SYNAPSES:
+            self.diag.error("too-large", f"the network expands to more than {MAX_NEURONS} "
+                            f"neurons or {MAX_SYNAPSES} synapses (at this instance)", span,
+                            hint="module instances nested many levels multiply the neurons")
+            self._stopped = True
+            return True
+        return False
+
+    def size_of(self, mdef: ModuleDef, depth: int = 0) -> int:
+        """About how many neurons one instance of a module expands to (memoized per module
+        file), so a geometric blow-up is refused before it is built."""
+        memo = self.__dict__.setdefault("_sizes", {})
+        if mdef.key in memo:
+            return memo[mdef.key]
+        memo[mdef.key] = 0  # a cycle counts nothing here; it is reported where it is met
+        body = mdef.body
+        total = sum((n.count or 1) * (8 if neurons.get(n.type).compound else 1)
+                    for n in body.neurons)
+        if body.instances and depth < 64:
+            defs = self.modules.definitions(body, mdef.node, mdef.file, self.diag)
+            for inst in body.instances:
+                sub = defs.get(inst.module)
+                if sub is not None:
+                    total += self.size_of(sub, depth + 1)
+                if total > MAX_NEURONS:
+                    break
+        memo[mdef.key] = min(total, MAX_NEURONS + 1)
+        return memo[mdef.key]
+
+    def would_be_too_large(self, mdef: ModuleDef, span) -> bool:
+        size = self.size_of(mdef)
+        if len(self.neurons) + size > MAX_NEURONS:
+            self.diag.error("too-large", f"this instance expands to about {size} neurons, past "
+                            f"the limit of {MAX_NEURONS}", span,
+                            hint="module instances nested many levels multiply the neurons")
+            self._stopped = True
+            return True
+        return False
+
     def claim(self, scope: Scope, ident: str, span: SourceSpan | None) -> bool:
         if ident in scope.ids:
             first = scope.ids[ident]
@@ -170,6 +216,10 @@ class Resolver:
         for key, message in problems:
             self.diag.error("bad-value", message, node.at(path + (key,))[0])
         if problems:
+            return
+        if neuron.count is not None and len(self.neurons) + neuron.count > MAX_NEURONS:
+            self.diag.error("too-large", f"count: the network would pass {MAX_NEURONS} "
+                            "neurons", node.at(path + ("count",))[0])
             return
         locals_ = [neuron.id] if neuron.count is None else \
             [f"{neuron.id}[{k}]" for k in range(neuron.count)]
@@ -231,6 +281,8 @@ class Resolver:
         if mdef.key in stack:
             self.diag.error("module-cycle", f"module {inst.module!r} instantiates itself "
                             "(directly or through other modules)", node.at(path + ("module",))[0])
+            return
+        if self.too_large(span) or self.would_be_too_large(mdef, span):
             return
         # parameters: overrides are evaluated in the parent's scope, defaults in the module's
         mparams: dict[str, tuple] = {}
