@@ -110,19 +110,18 @@ def run(request: RunRequest, progress: Callable[[float], None] | None = None) ->
     network, ctl, cfg, out = _checked(request)
     if request.video and "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
         os.environ["MUJOCO_GL"] = "egl"  # must be set before mujoco is imported
-    from .robot.trial import SimulationError, simulate_robot
-    from .robot.video import Video, Viewer
     fresh = FreshDir(out)
     try:
-        return _run(request, network, ctl, cfg, fresh, progress, SimulationError,
-                    simulate_robot, Video, Viewer)
+        return _run(request, network, ctl, cfg, fresh, progress)
     except BaseException:
         fresh.discard()  # ours, never the user's: nothing half-written is left behind
         raise
 
 
-def _run(request, network, ctl, cfg, fresh, progress, SimulationError, simulate_robot, Video,
-         Viewer) -> RunOutcome:
+def _run(request, network, ctl, cfg, fresh: FreshDir, progress) -> RunOutcome:
+    """The trial and its files, into `fresh.partial`; published when everything is written."""
+    from .robot.trial import SimulationError, simulate_robot
+    from .robot.video import Video, Viewer
     out, partial = fresh.out, fresh.partial
     video = Video(request.video, partial) if request.video else None
     viewer = Viewer() if request.viewer else None

@@ -58,6 +58,8 @@ class Resolver:
         self.network_params: dict[str, float] = {}
         self.used: set[str] = set()  # network parameters some value refers to
         self.dt = 1.0
+        self.sizes: dict[str, int] = {}  # module file -> estimated neurons per instance
+        self.stopped = False             # past the size limits: expand nothing more
 
     # values ------------------------------------------------------------------------------
     def value(self, raw: expr.Expr, scope: Mapping[str, tuple], node: Node, path: tuple,
@@ -116,25 +118,12 @@ class Resolver:
                                 scope)
         return scope
 
-    def too_large(self, span) -> bool:
-        """Stop expanding (one error) once the network passes MAX_NEURONS or MAX_SYNAPSES."""
-        if getattr(self, "_stopped", False):
-            return True
-        if len(self.neurons) > MAX_NEURONS or len(self.synapses) > MAX_SYNAPSES:
-            self.diag.error("too-large", f"the network expands to more than {MAX_NEURONS} "
-                            f"neurons or {MAX_SYNAPSES} synapses (at this instance)", span,
-                            hint="module instances nested many levels multiply the neurons")
-            self._stopped = True
-            return True
-        return False
-
     def size_of(self, mdef: ModuleDef, depth: int = 0) -> int:
         """About how many neurons one instance of a module expands to (memoized per module
         file), so a geometric blow-up is refused before it is built."""
-        memo = self.__dict__.setdefault("_sizes", {})
-        if mdef.key in memo:
-            return memo[mdef.key]
-        memo[mdef.key] = 0  # a cycle counts nothing here; it is reported where it is met
+        if mdef.key in self.sizes:
+            return self.sizes[mdef.key]
+        self.sizes[mdef.key] = 0  # a cycle counts nothing here; it is reported where met
         body = mdef.body
         total = sum((n.count or 1) * (8 if neurons.get(n.type).compound else 1)
                     for n in body.neurons)
@@ -146,18 +135,22 @@ class Resolver:
                     total += self.size_of(sub, depth + 1)
                 if total > MAX_NEURONS:
                     break
-        memo[mdef.key] = min(total, MAX_NEURONS + 1)
-        return memo[mdef.key]
+        self.sizes[mdef.key] = min(total, MAX_NEURONS + 1)
+        return self.sizes[mdef.key]
 
-    def would_be_too_large(self, mdef: ModuleDef, span) -> bool:
-        size = self.size_of(mdef)
-        if len(self.neurons) + size > MAX_NEURONS:
-            self.diag.error("too-large", f"this instance expands to about {size} neurons, past "
-                            f"the limit of {MAX_NEURONS}", span,
-                            hint="module instances nested many levels multiply the neurons")
-            self._stopped = True
+    def over_limit(self, mdef: ModuleDef, span) -> bool:
+        """Refuse (once) an instance that would take the network past MAX_NEURONS neurons or
+        MAX_SYNAPSES synapses; after that every instance is skipped silently."""
+        if self.stopped:
             return True
-        return False
+        size = self.size_of(mdef)
+        if len(self.neurons) + size > MAX_NEURONS or len(self.synapses) > MAX_SYNAPSES:
+            self.diag.error("too-large", f"this instance expands to about {size} neurons; the "
+                            f"network would pass {MAX_NEURONS} neurons or {MAX_SYNAPSES} "
+                            "synapses", span,
+                            hint="module instances nested many levels multiply the neurons")
+            self.stopped = True
+        return self.stopped
 
     def claim(self, scope: Scope, ident: str, span: SourceSpan | None) -> bool:
         if ident in scope.ids:
@@ -282,7 +275,7 @@ class Resolver:
             self.diag.error("module-cycle", f"module {inst.module!r} instantiates itself "
                             "(directly or through other modules)", node.at(path + ("module",))[0])
             return
-        if self.too_large(span) or self.would_be_too_large(mdef, span):
+        if self.over_limit(mdef, span):
             return
         # parameters: overrides are evaluated in the parent's scope, defaults in the module's
         mparams: dict[str, tuple] = {}
