@@ -82,7 +82,9 @@ def test_core_install_names_the_extra_each_command_needs(wheel, tmp_path):
         proc = sh(netspec, *args, cwd=tmp_path, env=env, check=False)
         assert proc.returncode == 1, proc.stderr
         assert "missing-dependency" in proc.stderr
-        assert re.search(rf"pip install 'netspec\[[a-z,]*{extra}", proc.stderr), proc.stderr
+        hint = next(line for line in proc.stderr.splitlines() if "hint:" in line)
+        assert re.search(rf"netspec's [a-z, ]*\b{extra}\b[a-z, ]* extra", hint), hint
+        assert re.search(r"pip install '[a-z-]+[<>=]", hint), hint  # packages with ranges
         assert "Traceback" not in proc.stderr
     assert not any((tmp_path / d).exists() for d in ("r", "r.partial", "p", "d.svg"))
     dot = sh(netspec, "render", "dung_beetle", "-o", "d.dot", cwd=tmp_path, env=env)
