@@ -58,6 +58,7 @@ EXAMPLES = {
     "tune": "netspec tune dung_beetle --behaviour forward_walking --duration 60 --seeds 0,1 "
             "--params g_walk_BC_front --generations 6 --out out/tune",
     "examples": "netspec examples mynets && netspec run mynets/networks/dung_beetle.yaml",
+    "experiment": "netspec experiment experiments/walking.yaml --out out/walking --workers 2",
     "completion": "netspec completion bash > ~/.local/share/bash-completion/completions/netspec",
 }
 
@@ -364,6 +365,10 @@ def cmd_lint(args) -> int:
 
 
 def cmd_schema(args) -> int:
+    if args.experiment:
+        from .experiments.spec import experiment_schema
+        print(json.dumps(experiment_schema(), indent=2))
+        return 0
     from .lang.spec import json_schema
     print(json.dumps(json_schema(), indent=2))
     return 0
@@ -520,6 +525,46 @@ def cmd_examples(args) -> int:
     return 0
 
 
+def add_experiment(p):
+    p.add_argument("file", metavar="FILE", help="an experiment file (netspec-experiment: 1)")
+    p.add_argument("--out", required=True, metavar="DIR", help="results (resumed if it holds "
+                   "the same experiment's)")
+    p.add_argument("--workers", type=_whole(1, 256), default=None, metavar="N",
+                   help="worker processes (default: every core)")
+    p.add_argument("--force", action="store_true", help="add to results of another "
+                   "experiment or network version")
+
+
+def cmd_experiment(args) -> int:
+    from .artifacts import atomic_write, write_json
+    from .experiments.runner import run_experiment
+    from .experiments.spec import load_experiment
+    from .experiments.summary import failed, markdown, summarize
+    experiment = load_experiment(args.file)
+    bar = _Bar(len(experiment.trials), "trials", "experiment")
+    try:
+        records = run_experiment(experiment, args.out, args.workers, args.force,
+                                 progress=(lambda done, total: bar.fraction(done / total))
+                                 if bar.bar is not None else None)
+    finally:
+        bar.close()
+    summary = summarize(experiment, records)
+    out = Path(args.out)
+    write_json(out / "summary.json", summary)
+    atomic_write(out / "report.md", lambda fh: fh.write(
+        f"# {experiment.name}\n\n" + markdown(summary)))
+    errors = sum(len(c["errors"]) for c in summary["cells"])
+    print(f"{experiment.name}: {summary['trials']}/{summary['expected_trials']} trials in "
+          f"{len(summary['cells'])} cells" + (f", {errors} failed to run" if errors else "")
+          + f" -> {out}/summary.json, report.md")
+    for cell in summary["cells"]:
+        print(f"  {cell['label']}: success {cell['success'] * 100:.0f} % of {cell['n']}")
+    bad = failed(summary)
+    for label in bad:
+        print(f"expectation failed: {label}", file=sys.stderr)
+    return 1 if bad else 0
+
+
 def _nothing(p):
     pass
 
@@ -537,7 +582,9 @@ COMMANDS = [
     ("render", "draw the network (graphviz): .svg, .png, .pdf or .dot", [BEHAVIOUR],
      add_render, cmd_render),
     ("lint", "warnings for valid but likely wrong networks", [], add_files, cmd_lint),
-    ("schema", "print the JSON Schema of the network format", [], _nothing, cmd_schema),
+    ("schema", "print the JSON Schema of the network format (or of experiment files)", [],
+     lambda p: p.add_argument("--experiment", action="store_true", help="the schema of "
+                              "experiment files instead"), cmd_schema),
     ("diff", "semantic diff of two networks", [], add_diff, cmd_diff),
     ("run", "closed loop in MuJoCo: metrics, time series, plots, video",
      [BEHAVIOUR, SCENE, PARAM], add_run, cmd_run),
@@ -545,6 +592,8 @@ COMMANDS = [
      [SCENE], add_tune, cmd_tune),
     ("examples", "copy the shipped networks, modules and robot models into DIR", [],
      add_examples, cmd_examples),
+    ("experiment", "run a grid of trials (an experiment file) on a process pool, resumably; "
+     "check its expectations", [], add_experiment, cmd_experiment),
     ("completion", "print a shell completion script (bash, zsh or tcsh)", [],
      lambda p: p.add_argument("shell", choices=("bash", "zsh", "tcsh")), None),
 ]

@@ -30,6 +30,8 @@ ALLOWED = {
              "artifacts", "__init__"},
     "simulate": {"extras", "shipped", "pipeline", "lang", "engine", "views", "robot", "neurons",
                  "ir", "expr", "diagnostics", "artifacts", "__init__"},
+    "experiments": {"extras", "shipped", "pipeline", "lang", "engine", "robot", "neurons",
+                    "ir", "expr", "diagnostics", "artifacts", "__init__"},
     "run": {"extras", "shipped", "pipeline", "lang", "engine", "robot", "views", "neurons", "ir", "expr", "diagnostics",
             "artifacts", "__init__"},
 }

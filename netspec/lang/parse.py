@@ -51,6 +51,17 @@ def parse_document(node: Node) -> NetworkSpec | ModuleSpec:
     return spec
 
 
+def validate(node: Node, model: type[BaseModel]):
+    """Any closed model of a netspec-family file (an experiment file, say) from a source
+    tree, with the same located errors as a network file."""
+    if not isinstance(node.value, dict):
+        raise NetspecError([Diagnostic("wrong-type", "expected a mapping", node.span)])
+    try:
+        return model.model_validate(node.plain())
+    except ValidationError as exc:
+        raise NetspecError(_diagnostics(exc, node, model)) from None
+
+
 def _diagnostics(exc: ValidationError, root: Node, model: type[_Model]) -> list[Diagnostic]:
     out = Collector()
     seen: set[tuple[str, tuple]] = set()

@@ -1,0 +1,134 @@
+"""Run an experiment's trials as independent tasks on a local process pool, resumably.
+
+Contract: `run_experiment(experiment, out, workers, force, progress)` checks the experiment
+against its network (every behaviour exists, the network has a robot), opens the store, skips
+the trials already recorded, runs the rest (`trial_task` in worker processes, one network load
+per worker) and appends each result as it finishes: its grid values and seed, every metric,
+its wall time, the network's SHA-256 and the experiment's identity. A trial that fails records
+its error (and counts as unsuccessful). Returns every record of the folder. The same trial
+gives the same metrics wherever it runs, so the order of completion does not matter.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import time
+from dataclasses import asdict
+from multiprocessing import get_context
+
+from .. import __version__
+from ..artifacts import strict
+from ..diagnostics import Diagnostic, NetworkError
+from .spec import Experiment, Trial
+from .store import Store
+
+_CACHE: dict = {}
+
+
+def identity(experiment: Experiment) -> dict:
+    spec = experiment.spec.model_dump(mode="json", by_alias=True, exclude={"expect", "name",
+                                                                           "description"})
+    sha = hashlib.sha256(open(experiment.network, "rb").read()).hexdigest()
+    overlays = [hashlib.sha256(open(o, "rb").read()).hexdigest() for o in experiment.overlays]
+    return {"settings": spec, "network_sha256": sha, "overlays_sha256": overlays}
+
+
+def _network(experiment_network: str, overlays: tuple[str, ...]):
+    key = (experiment_network, overlays)
+    if key not in _CACHE:
+        from ..pipeline import load, load_overlay
+        name = load(experiment_network).name
+        params: dict[str, float] = {}
+        for o in overlays:
+            params.update(load_overlay(o, name))
+        _CACHE[key] = load(experiment_network, params or None)
+    return _CACHE[key]
+
+
+def trial_task(job: tuple) -> dict:
+    """One trial in a worker: (network, overlays, duration, trial fields) -> record."""
+    network_file, overlays, duration, trial_fields, ident = job
+    trial = Trial(**trial_fields)
+    started = time.perf_counter()
+    record = {"trial": trial_fields, "key": trial.key, "identity": ident}
+    try:
+        from ..robot.trial import RunConfig, simulate_robot
+        network = _network(network_file, overlays)
+        result = simulate_robot(network, RunConfig(
+            behaviour=trial.behaviour, scene=trial.scene, slope_deg=trial.slope_deg,
+            duration_s=duration, seed=trial.seed))
+        record["metrics"] = strict(result.metrics)
+        record["error"] = None
+    except Exception as exc:  # a failed trial is a result, not a crash of the battery
+        record["metrics"] = {"success": False}
+        record["error"] = f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}"
+    record["wall_s"] = round(time.perf_counter() - started, 4)
+    return record
+
+
+def check(experiment: Experiment) -> None:
+    """Every behaviour of the grid exists and the network can drive a robot."""
+    from ..pipeline import load
+    network = load(experiment.network)
+    from ..diagnostics import did_you_mean
+    problems = []
+    node = experiment.node
+    if network.resolved.robot is None:
+        problems.append(Diagnostic("no-robot", f"network {network.name!r} has no robot "
+                                   "binding", node.at(("network",))[0] if node else None))
+    for i, b in enumerate(experiment.spec.grid.behaviour):
+        if b not in network.behaviours:
+            problems.append(Diagnostic(
+                "unknown-behaviour", f"grid.behaviour: network {network.name!r} has no "
+                f"behaviour {b!r}", node.at(("grid", "behaviour", i))[0] if node else None,
+                hint=did_you_mean(b, network.behaviours)))
+    if problems:
+        raise NetworkError(problems)
+
+
+def run_experiment(experiment: Experiment, out, workers: int | None = None,
+                   force: bool = False, progress=None) -> list[dict]:
+    from ..extras import require
+    require("netspec experiment", "mujoco")
+    check(experiment)
+    ident = identity(experiment)
+    store = Store.open(out, ident | {"netspec": __version__}, force)
+    records = store.records()
+    done = {r["key"] for r in records if r.get("identity") == ident}
+    todo = [t for t in experiment.trials if t.key not in done]
+    jobs = [(experiment.network, experiment.overlays, experiment.spec.duration_s, asdict(t),
+             ident) for t in todo]
+    finished = len(experiment.trials) - len(todo)
+    if progress is not None:
+        progress(finished, len(experiment.trials))
+    if jobs:
+        workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
+        if workers == 1:
+            results = map(trial_task, jobs)
+            pool = None
+        else:
+            pool = get_context("spawn").Pool(workers)
+            results = pool.imap_unordered(trial_task, jobs, chunksize=1)
+        try:
+            for record in results:
+                store.append(record)
+                records.append(record)
+                finished += 1
+                if progress is not None:
+                    progress(finished, len(experiment.trials))
+        finally:
+            if pool is not None:
+                pool.terminate()
+                pool.join()
+    keys = {t.key for t in experiment.trials}
+    return [r for r in records if r["key"] in keys and r.get("identity") == ident] + \
+        [r for r in records if r["key"] in keys and r.get("identity") != ident and force]
+
+
+def digest(records: list[dict]) -> str:
+    """A fingerprint of the results (order-independent), for comparing two runs."""
+    canon = sorted(json.dumps({k: v for k, v in r.items() if k != "wall_s"}, sort_keys=True)
+                   for r in records)
+    return hashlib.sha256("\n".join(canon).encode()).hexdigest()

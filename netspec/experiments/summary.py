@@ -1,0 +1,116 @@
+"""What an experiment found: per grid cell statistics, and the expectations checked on them.
+
+Contract: `summarize(experiment, records)` returns plain JSON data: for every grid cell
+(behaviour, scene, slope) its n, success fraction, errors and, for every metric (nested ones
+dotted: `leg_on_ball_fraction.HL`), the mean, min and max (booleans: the fraction true); and
+every expectation with the cells it applies to, the value found and pass/fail. An expectation
+that applies to no cell, or to a metric no trial has, fails. `failed(summary)` lists the
+labels of the failed expectations; `markdown(summary)` is the table paper | ours | n.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+
+from .spec import Expectation, Experiment
+
+
+def flatten(metrics: dict, prefix: str = "") -> dict[str, float | bool]:
+    out: dict = {}
+    for key, value in metrics.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(flatten(value, name + "."))
+        elif isinstance(value, bool) or (isinstance(value, (int, float)) and
+                                         math.isfinite(value)):
+            out[name] = value
+    return out
+
+
+def _cell_label(cell: tuple) -> str:
+    behaviour, scene, slope = cell
+    return f"{behaviour} / {scene}" + (f" {slope:g} deg" if scene.endswith("slope") else "")
+
+
+def summarize(experiment: Experiment, records: list[dict]) -> dict:
+    by_cell: dict[tuple, list[dict]] = defaultdict(list)
+    for r in records:
+        t = r["trial"]
+        by_cell[(t["behaviour"], t["scene"], float(t["slope_deg"]))].append(r)
+    cells = []
+    for cell in sorted(by_cell, key=lambda c: (c[0], c[1], c[2])):
+        rs = sorted(by_cell[cell], key=lambda r: r["trial"]["seed"])
+        values: dict[str, list] = defaultdict(list)
+        for r in rs:
+            for k, v in flatten(r["metrics"]).items():
+                values[k].append(v)
+        stats = {}
+        for k, vs in sorted(values.items()):
+            nums = [float(v) for v in vs]
+            stats[k] = {"n": len(nums), "mean": sum(nums) / len(nums), "min": min(nums),
+                        "max": max(nums)}
+        cells.append({"behaviour": cell[0], "scene": cell[1], "slope_deg": cell[2],
+                      "label": _cell_label(cell), "n": len(rs),
+                      "seeds": [r["trial"]["seed"] for r in rs],
+                      "success": stats.get("success", {}).get("mean", 0.0),
+                      "errors": [r["error"] for r in rs if r.get("error")], "metrics": stats})
+    checks = [_check(e, cells) for e in experiment.spec.expect]
+    return {"experiment": experiment.name, "trials": len(records),
+            "expected_trials": len(experiment.trials), "cells": cells, "expectations": checks,
+            "passed": all(c["pass"] for c in checks)}
+
+
+def _applies(e: Expectation, cell: dict) -> bool:
+    for key, want in e.where.items():
+        have = cell.get(key)
+        if isinstance(have, float):
+            try:
+                if abs(have - float(want)) > 1e-9:
+                    return False
+            except (TypeError, ValueError):
+                return False
+        elif str(have) != str(want):
+            return False
+    return True
+
+
+def _check(e: Expectation, cells: list[dict]) -> dict:
+    bound, limit = e.bound
+    stat = {"fraction": "mean", "min": "min", "max": "max", "mean": "mean"}[bound.split("_")[0]]
+    results = []
+    for cell in cells:
+        if not _applies(e, cell):
+            continue
+        s = cell["metrics"].get(e.metric)
+        value = None if s is None else s[stat]
+        ok = value is not None and (value >= limit - 1e-12 if bound.endswith("at_least")
+                                    else value <= limit + 1e-12)
+        results.append({"cell": cell["label"], "value": value, "n": cell["n"], "pass": ok})
+    return {"expectation": e.label(), "metric": e.metric, "bound": bound, "limit": limit,
+            "paper": e.paper, "cells": results,
+            "pass": bool(results) and all(r["pass"] for r in results)}
+
+
+def failed(summary: dict) -> list[str]:
+    return [c["expectation"] for c in summary["expectations"] if not c["pass"]]
+
+
+def _md(text: str) -> str:
+    """Text from an experiment or network file inside a Markdown table cell: no line breaks or
+    control characters, and |, <, >, & escaped so it can neither end the cell nor add HTML."""
+    text = "".join(c if c.isprintable() else " " for c in str(text))
+    return (text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+            .replace("|", "\\|"))
+
+
+def markdown(summary: dict) -> str:
+    """One row per expectation and cell: what the paper says, what we found, over how many."""
+    rows = ["| expectation | cell | paper | ours | n | |", "|---|---|---|---|---|---|"]
+    for c in summary["expectations"]:
+        for r in c["cells"] or [{"cell": "(no cell)", "value": None, "n": 0, "pass": False}]:
+            ours = "-" if r["value"] is None else f"{r['value']:.3g}"
+            rows.append(f"| {_md(c['expectation'])} | {_md(r['cell'])} | "
+                        f"{_md(c['paper'] or '-')} | {ours} | {r['n']} | "
+                        f"{'ok' if r['pass'] else 'FAILED'} |")
+    return "\n".join(rows) + "\n"

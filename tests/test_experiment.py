@@ -1,0 +1,148 @@
+"""`netspec experiment`: a grid of trials on a process pool, resumable after kill -9, torn
+lines rerun, expectations that fail the command, located errors in experiment files."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from netspec.cli import main
+from netspec.experiments.runner import digest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+TINY = """netspec-experiment: 1
+name: tiny
+network: {network}
+duration_s: {duration}
+grid:
+  behaviour: [forward_walking, backward_walking]
+  scene: [flat]
+  slope_deg: [0, 10]
+  seed: [0, 1, 2]
+expect:
+  - {{metric: success, fraction_at_least: 1.0}}
+  - {{metric: distance_x_m, min_at_least: {least}, where: {{behaviour: forward_walking}}}}
+"""
+
+
+def experiment(tmp_path, duration=5, least=0.01, name="tiny.yaml") -> Path:
+    p = tmp_path / name
+    p.write_text(TINY.format(network=ROOT / "networks" / "dung_beetle.yaml",
+                             duration=duration, least=least))
+    return p
+
+
+def records(out: Path) -> list[dict]:
+    return [json.loads(line) for line in (out / "trials.jsonl").read_text().splitlines()]
+
+
+def test_pool_and_serial_give_the_same_results(tmp_path, capsys):
+    exp = experiment(tmp_path)
+    assert main(["experiment", str(exp), "--out", str(tmp_path / "a"), "--workers", "2"]) == 0
+    assert main(["experiment", str(exp), "--out", str(tmp_path / "b"), "--workers", "1"]) == 0
+    a, b = records(tmp_path / "a"), records(tmp_path / "b")
+    assert len(a) == 6  # flat ignores the slope: 2 behaviours x 3 seeds
+    assert digest(a) == digest(b)
+    summary = json.loads((tmp_path / "a" / "summary.json").read_text())
+    assert summary["passed"] and [c["n"] for c in summary["cells"]] == [3, 3]
+    assert "| success fraction at least 1 |" in (tmp_path / "a" / "report.md").read_text()
+    # a rerun resumes: nothing runs again, nothing appears twice
+    assert main(["experiment", str(exp), "--out", str(tmp_path / "a")]) == 0
+    assert len(records(tmp_path / "a")) == 6
+
+
+def test_a_failing_expectation_exits_1_naming_it(tmp_path, capsys):
+    exp = experiment(tmp_path, least=5.0)
+    assert main(["experiment", str(exp), "--out", str(tmp_path / "o"), "--workers", "2"]) == 1
+    err = capsys.readouterr().err
+    assert "expectation failed: distance_x_m min at least 5 behaviour=forward_walking" in err
+
+
+def test_kill_9_then_resume_equals_an_uninterrupted_run(tmp_path):
+    exp = experiment(tmp_path, duration=10)
+    whole, killed = tmp_path / "whole", tmp_path / "killed"
+    assert main(["experiment", str(exp), "--out", str(whole), "--workers", "2"]) == 0
+    proc = subprocess.Popen([sys.executable, "-m", "netspec", "experiment", str(exp), "--out",
+                             str(killed), "--workers", "2"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 120
+    trials = killed / "trials.jsonl"
+    while time.time() < deadline and not (trials.exists() and trials.read_bytes().count(b"\n")):
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert 1 <= len(records(killed)) < 6
+    assert main(["experiment", str(exp), "--out", str(killed), "--workers", "2"]) == 0
+    assert digest(records(killed)) == digest(records(whole))
+
+
+def test_a_torn_last_line_is_cut_and_its_trial_rerun(tmp_path):
+    exp = experiment(tmp_path)
+    out = tmp_path / "o"
+    assert main(["experiment", str(exp), "--out", str(out), "--workers", "2"]) == 0
+    full = records(out)
+    lines = (out / "trials.jsonl").read_bytes().splitlines(keepends=True)
+    (out / "trials.jsonl").write_bytes(b"".join(lines[:4]) + lines[4][:25])  # killed mid-line
+    assert main(["experiment", str(exp), "--out", str(out), "--workers", "1"]) == 0
+    again = records(out)
+    assert len(again) == 6 and digest(again) == digest(full)
+
+
+def test_another_experiment_does_not_mix_in_unless_forced(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert main(["experiment", str(experiment(tmp_path)), "--out", str(out)]) == 0
+    longer = experiment(tmp_path, duration=6, name="longer.yaml")
+    assert main(["experiment", str(longer), "--out", str(out)]) == 1
+    assert "resume-mismatch" in capsys.readouterr().err
+    assert main(["experiment", str(longer), "--out", str(out), "--force"]) == 0
+    assert len(records(out)) == 12
+
+
+@pytest.mark.parametrize("body,code,line", [
+    ("  seed: [0]\n  colour: [red]\n", "unknown-key", 9),
+    ("  seed: [-1]\n", "bad-value", 5),
+    ("  seed: [0]\nexpect:\n  - {metric: success}\n", "bad-value", 10),
+    ("  seed: [0]\nexpect:\n  - {metric: success, min_at_least: 1, max_at_most: 2}\n",
+     "bad-value", 10),
+])
+def test_bad_experiment_files_get_located_errors(tmp_path, capsys, body, code, line):
+    p = tmp_path / "bad.yaml"
+    p.write_text("netspec-experiment: 1\nnetwork: dung_beetle\nduration_s: 1\ngrid:\n"
+                 "  behaviour: [forward_walking]\n  scene: [flat]\n  slope_deg: [0]\n" + body)
+    assert main(["experiment", str(p), "--out", str(tmp_path / "o")]) == 1
+    first = capsys.readouterr().err.splitlines()[0]
+    assert first.startswith(f"{p}:{line}:") and f"error[{code}]" in first, first
+
+
+def test_unknown_behaviour_and_network(tmp_path, capsys):
+    p = tmp_path / "bad.yaml"
+    p.write_text("netspec-experiment: 1\nnetwork: dung_beetle\nduration_s: 1\ngrid:\n"
+                 "  behaviour: [flying]\n")
+    assert main(["experiment", str(p), "--out", str(tmp_path / "o")]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith(f"{p}:5:15: error[unknown-behaviour]") and "'flying'" in err
+    p.write_text("netspec-experiment: 1\nnetwork: nowhere.yaml\nduration_s: 1\ngrid:\n"
+                 "  behaviour: [forward_walking]\n")
+    assert main(["experiment", str(p), "--out", str(tmp_path / "o")]) == 1
+    assert f"{p}:2:10: error[file-not-found]" in capsys.readouterr().err
+
+
+def test_shipped_experiments_load_and_the_schema_accepts_them(capsys):
+    import jsonschema
+    import yaml
+
+    from netspec.experiments.spec import load_experiment
+    assert main(["schema", "--experiment"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    jsonschema.Draft202012Validator.check_schema(schema)
+    shipped = sorted((ROOT / "experiments").glob("*.yaml"))
+    assert shipped
+    for path in shipped:
+        assert load_experiment(path).trials
+        jsonschema.validate(yaml.safe_load(path.read_text()), schema)
