@@ -65,8 +65,9 @@ def _checked(request: RunRequest):
                    *(["imageio_ffmpeg"] if request.video else []))
     params = {}
     if request.overlay:
-        params = load_overlay(request.overlay, load(request.file).name)
-        unknown = sorted(set(params) - set(load(request.file).parameters))
+        base = load(request.file)
+        params = load_overlay(request.overlay, base.name)
+        unknown = sorted(set(params) - set(base.parameters))
         if unknown:
             raise NetspecError([Diagnostic("bad-overlay", f"--overlay {request.overlay}: the "
                                            f"network has no parameter {unknown[0]!r}", None)])

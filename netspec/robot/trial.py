@@ -290,7 +290,7 @@ class Trial:
                                           "is not finite")
                 outside += 1
                 outside_max = max(outside_max, worst)
-            cmd = binding.ctrl(outputs)
+            cmd = binding.ctrl_offset + binding.ctrl_scale * motor  # = binding.ctrl(outputs)
             if k < cfg.blend_steps:
                 alpha = (k + 1) / cfg.blend_steps
                 cmd = self.neutral_cmd + alpha * (cmd - self.neutral_cmd)
