@@ -92,17 +92,21 @@ def _checked(request: RunRequest):
 
 
 def _check_video(video: Path) -> None:
-    """Before the run: a .mp4 name, in a folder that exists, not over an existing file."""
+    """Before the run: a .mp4 name, not over an existing file, in a folder that exists or can
+    be made (its nearest existing ancestor is a writable folder)."""
     problem = None
+    ancestor = video.parent
+    while not ancestor.exists() and ancestor != ancestor.parent:
+        ancestor = ancestor.parent
     if video.suffix != ".mp4":
         problem = ("bad-format", f"--video {video}: expected a .mp4 file name")
     elif video.exists() or video.is_symlink():
         problem = ("output-exists", f"--video {video}: the file exists; videos are never "
                    "overwritten")
-    elif not video.parent.is_dir():
-        problem = ("output-unwritable", f"--video {video}: no folder {video.parent}")
-    elif not os.access(video.parent, os.W_OK):
-        problem = ("output-unwritable", f"--video {video}: {video.parent} is not writable")
+    elif not ancestor.is_dir():
+        problem = ("output-unwritable", f"--video {video}: {ancestor} is a file, not a folder")
+    elif not os.access(ancestor, os.W_OK):
+        problem = ("output-unwritable", f"--video {video}: {ancestor} is not writable")
     if problem:
         raise NetspecError([Diagnostic(*problem, None)])
 

@@ -36,7 +36,9 @@ def test_outputs_where_a_file_is_are_refused(tmp_path, capsys):
 def test_video_is_checked_before_the_run(tmp_path, capsys):
     existing = tmp_path / "old.mp4"
     existing.write_bytes(b"mine")
-    for video, code in ((existing, "output-exists"), (tmp_path / "no" / "such" / "v.mp4",
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder")
+    for video, code in ((existing, "output-exists"), (blocker / "sub" / "v.mp4",
                                                       "output-unwritable"),
                         (tmp_path / "v.avi", "bad-format")):
         rc = main(["run", NET, "--duration", "30", "--out", str(tmp_path / "r"), "--video",
@@ -65,3 +67,11 @@ def test_simulate_streams_and_publishes_one_folder(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == ["manifest.json", "traces.csv"]
     assert not (tmp_path / "sim.partial").exists()
     assert main(["simulate", NET, "--steps", "5", "--out", str(out)]) == 1  # not over it
+
+
+def test_a_video_in_a_new_folder_is_fine(tmp_path):
+    """`make run` writes out/run.mp4 on a fresh clone, where out/ does not exist yet."""
+    video = tmp_path / "new" / "deeper" / "v.mp4"
+    assert main(["run", NET, "--duration", "1", "--out", str(tmp_path / "r"), "--video",
+                 str(video)]) == 0
+    assert video.read_bytes()[4:8] == b"ftyp"

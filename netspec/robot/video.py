@@ -55,6 +55,7 @@ class Video:
 
     def finish(self, out_dir: Path) -> str:
         self.close()
+        self.target.parent.mkdir(parents=True, exist_ok=True)
         try:  # a hard link fails, rather than replaces, if the name was taken meanwhile
             os.link(self.tmp, self.target)
         except FileExistsError:
