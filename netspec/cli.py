@@ -533,6 +533,17 @@ def add_experiment(p):
                    help="worker processes (default: every core)")
     p.add_argument("--force", action="store_true", help="add to results of another "
                    "experiment or network version")
+    p.add_argument("--scheduler", type=_scheduler, metavar="ADDRESS", help="run on a Dask "
+                   "cluster: tcp://HOST:PORT (a running scheduler) or local:N (start N local "
+                   "workers); needs dask[distributed]")
+
+
+def _scheduler(text: str) -> str:
+    import re
+    if re.fullmatch(r"local:([1-9][0-9]{0,2})", text) or \
+            re.fullmatch(r"(tcp|tls)://[A-Za-z0-9.\-\[\]:]+:[0-9]{1,5}", text):
+        return text
+    raise argparse.ArgumentTypeError(f"expected tcp://HOST:PORT or local:N, got {text!r}")
 
 
 def cmd_experiment(args) -> int:
@@ -545,7 +556,7 @@ def cmd_experiment(args) -> int:
     try:
         records = run_experiment(experiment, args.out, args.workers, args.force,
                                  progress=(lambda done, total: bar.fraction(done / total))
-                                 if bar.bar is not None else None)
+                                 if bar.bar is not None else None, scheduler=args.scheduler)
     finally:
         bar.close()
     summary = summarize(experiment, records)

@@ -14,7 +14,7 @@ from .diagnostics import Diagnostic, NetworkError
 
 # module -> the extra of pyproject.toml that installs it
 EXTRA = {"mujoco": "robot", "matplotlib": "plots", "imageio_ffmpeg": "video",
-         "graphviz": "render", "cma": "tune"}
+         "graphviz": "render", "cma": "tune", "distributed": "cluster"}
 
 
 def missing(*modules: str) -> list[str]:
@@ -30,7 +30,7 @@ def missing(*modules: str) -> list[str]:
 
 
 # module -> the distribution pip installs it from
-DISTRIBUTION = {"imageio_ffmpeg": "imageio-ffmpeg"}
+DISTRIBUTION = {"imageio_ffmpeg": "imageio-ffmpeg", "distributed": "dask[distributed]"}
 
 
 def _specs(distributions: list[str]) -> list[str]:

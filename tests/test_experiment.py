@@ -57,6 +57,14 @@ def test_pool_and_serial_give_the_same_results(tmp_path, capsys):
     assert len(records(tmp_path / "a")) == 6
 
 
+def test_a_dask_local_cluster_gives_the_pools_results_bit_for_bit(tmp_path):
+    exp = experiment(tmp_path)
+    assert main(["experiment", str(exp), "--out", str(tmp_path / "pool"), "--workers", "2"]) == 0
+    assert main(["experiment", str(exp), "--out", str(tmp_path / "dask"), "--scheduler",
+                 "local:2"]) == 0
+    assert digest(records(tmp_path / "dask")) == digest(records(tmp_path / "pool"))
+
+
 def test_a_failing_expectation_exits_1_naming_it(tmp_path, capsys):
     exp = experiment(tmp_path, least=5.0)
     assert main(["experiment", str(exp), "--out", str(tmp_path / "o"), "--workers", "2"]) == 1

@@ -1,9 +1,11 @@
 """Run an experiment's trials as independent tasks on a local process pool, resumably.
 
-Contract: `run_experiment(experiment, out, workers, force, progress)` checks the experiment
+Contract: `run_experiment(experiment, out, workers, force, progress, scheduler)` checks the
+experiment
 against its network (every behaviour exists, the network has a robot), opens the store, skips
 the trials already recorded, runs the rest (`trial_task` in worker processes, one network load
-per worker) and appends each result as it finishes: its grid values and seed, every metric,
+per worker: a local process pool, or a Dask cluster with `scheduler`) and appends each result
+as it finishes: its grid values and seed, every metric,
 its wall time, the network's SHA-256 and the experiment's identity. A trial that fails records
 its error (and counts as unsuccessful). Returns every record of the folder. The same trial
 gives the same metrics wherever it runs, so the order of completion does not matter.
@@ -88,10 +90,47 @@ def check(experiment: Experiment) -> None:
         raise NetworkError(problems)
 
 
+def _pool(jobs: list, workers: int):
+    """Results as they finish, from a local process pool (or in-process for one worker)."""
+    if workers == 1:
+        yield from map(trial_task, jobs)
+        return
+    pool = get_context("spawn").Pool(workers)
+    try:
+        yield from pool.imap_unordered(trial_task, jobs, chunksize=1)
+    finally:
+        pool.terminate()
+        pool.join()
+
+
+def _dask(jobs: list, scheduler: str):
+    """Results as they finish, from a Dask cluster: `local:N` starts a LocalCluster of N
+    single-threaded worker processes on this machine (loopback only), `tcp://HOST:PORT`
+    uses a running one (`dask scheduler` + `dask worker`; every worker needs netspec and the
+    experiment's files at the same paths)."""
+    from dask.distributed import Client, LocalCluster, as_completed
+    cluster = None
+    if scheduler.startswith("local:"):
+        cluster = LocalCluster(n_workers=int(scheduler[6:]), threads_per_worker=1,
+                               processes=True, host="127.0.0.1", dashboard_address=None)
+        client = Client(cluster)
+    else:
+        client = Client(scheduler, timeout="30s")
+    try:
+        futures = client.map(trial_task, jobs, pure=False)
+        for future in as_completed(futures):
+            yield future.result()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
 def run_experiment(experiment: Experiment, out, workers: int | None = None,
-                   force: bool = False, progress=None) -> list[dict]:
+                   force: bool = False, progress=None, scheduler: str | None = None
+                   ) -> list[dict]:
     from ..extras import require
-    require("netspec experiment", "mujoco")
+    require("netspec experiment", "mujoco", *(["distributed"] if scheduler else []))
     check(experiment)
     ident = identity(experiment)
     store = Store.open(out, ident | {"netspec": __version__}, force)
@@ -105,23 +144,13 @@ def run_experiment(experiment: Experiment, out, workers: int | None = None,
         progress(finished, len(experiment.trials))
     if jobs:
         workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
-        if workers == 1:
-            results = map(trial_task, jobs)
-            pool = None
-        else:
-            pool = get_context("spawn").Pool(workers)
-            results = pool.imap_unordered(trial_task, jobs, chunksize=1)
-        try:
-            for record in results:
-                store.append(record)
-                records.append(record)
-                finished += 1
-                if progress is not None:
-                    progress(finished, len(experiment.trials))
-        finally:
-            if pool is not None:
-                pool.terminate()
-                pool.join()
+        results = _dask(jobs, scheduler) if scheduler else _pool(jobs, workers)
+        for record in results:
+            store.append(record)
+            records.append(record)
+            finished += 1
+            if progress is not None:
+                progress(finished, len(experiment.trials))
     keys = {t.key for t in experiment.trials}
     return [r for r in records if r["key"] in keys and r.get("identity") == ident] + \
         [r for r in records if r["key"] in keys and r.get("identity") != ident and force]
