@@ -6,7 +6,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: run test bench trials clean
+.PHONY: run test bench trials experiments clean
 
 $(STAMP): pyproject.toml constraints.txt
 	PY=$(PY) sh tools/system-deps.sh
@@ -27,6 +27,13 @@ run: $(STAMP)
 trials: $(STAMP)
 	MUJOCO_GL=egl $(BIN)/python tools/trials.py
 
+# The shipped experiment files (the paper's Figs. 6, 7 and 10 as data; docs/running.md):
+# results, summaries and reports in out/experiments/<name>/, resumed if interrupted.
+experiments: $(STAMP)
+	for f in experiments/*.yaml; do \
+	  MUJOCO_GL=egl $(BIN)/netspec experiment $$f --out out/experiments/$$(basename $$f .yaml) \
+	    || exit 1; done
+
 test: $(STAMP)
 	$(BIN)/ruff check netspec tests tools examples
 	MUJOCO_GL=egl $(BIN)/python -m pytest -q
@@ -34,6 +41,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python tools/bench_engine.py
 	$(BIN)/python tools/bench_sim.py
+	$(BIN)/python tools/bench_experiment.py
 
 clean:
 	rm -rf $(VENV) out

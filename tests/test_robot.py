@@ -168,6 +168,7 @@ def test_ball_on_a_slope_switches_to_slope_rolling(beetle):
                                          slope_deg=15, duration_s=24))
     m = r.metrics
     assert [s["to"] for s in m["behaviour_switches"]] == ["ball_rolling_slope"]
+    assert m["switch_count"] == 1 and m["first_switch_s"] == m["behaviour_switches"][0]["time_s"]
     assert 10 < m["behaviour_switches"][0]["time_s"] < 24
     assert m["ball_displacement_m"] > 0.2 and not m["fell"]
     assert m["ball_uphill_m"] > 0.0
@@ -177,6 +178,7 @@ def test_no_false_switch_on_level_ground(beetle):
     m = simulate_robot(beetle, RunConfig("ball_rolling_flat", scene="ball_flat",
                                          duration_s=20)).metrics
     assert m["behaviour_switches"] == [] and m["ball_displacement_m"] > 0.2
+    assert m["switch_count"] == 0 and m["first_switch_s"] is None
 
 
 def test_same_seed_same_metrics_other_seed_differs(beetle):

@@ -65,6 +65,8 @@ def measure(rec: Recorder, scene: SceneInfo, switches: list[dict], *, behaviour:
         "ball_uphill_m": None,
         "success": False,
         "behaviour_switches": switches,
+        "first_switch_s": switches[0]["time_s"] if switches else None,
+        "switch_count": len(switches),
     }
     ground = rec.columns_of([f"ground_{leg}" for leg in legs]) > 0
     metrics["duty_factor"] = {leg: float(ground[1:, i].mean()) for i, leg in enumerate(legs)}
