@@ -111,8 +111,12 @@ def _dask(jobs: list, scheduler: str):
     from dask.distributed import Client, LocalCluster, as_completed
     cluster = None
     if scheduler.startswith("local:"):
+        import logging
+        # silence_logs: the workers' shutdown chatter (a heartbeat racing the close) is not
+        # the user's business
         cluster = LocalCluster(n_workers=int(scheduler[6:]), threads_per_worker=1,
-                               processes=True, host="127.0.0.1", dashboard_address=None)
+                               processes=True, host="127.0.0.1", dashboard_address=None,
+                               silence_logs=logging.CRITICAL)
         client = Client(cluster)
     else:
         client = Client(scheduler, timeout="30s")
