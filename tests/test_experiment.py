@@ -65,6 +65,14 @@ def test_a_dask_local_cluster_gives_the_pools_results_bit_for_bit(tmp_path):
     assert digest(records(tmp_path / "dask")) == digest(records(tmp_path / "pool"))
 
 
+def test_an_unreachable_scheduler_is_an_error_not_a_traceback(tmp_path, capsys):
+    exp = experiment(tmp_path)
+    assert main(["experiment", str(exp), "--out", str(tmp_path / "o"), "--scheduler",
+                 "tcp://127.0.0.1:9"]) == 1
+    err = capsys.readouterr().err
+    assert "error[no-scheduler]" in err and "Traceback" not in err
+
+
 def test_a_failing_expectation_exits_1_naming_it(tmp_path, capsys):
     exp = experiment(tmp_path, least=5.0)
     assert main(["experiment", str(exp), "--out", str(tmp_path / "o"), "--workers", "2"]) == 1

@@ -119,11 +119,22 @@ def _dask(jobs: list, scheduler: str):
                                silence_logs=logging.CRITICAL)
         client = Client(cluster)
     else:
-        client = Client(scheduler, timeout="30s")
+        try:
+            client = Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError) as exc:
+            raise NetworkError([Diagnostic("no-scheduler", f"--scheduler {scheduler}: cannot "
+                                           f"reach it ({exc})", None,
+                                           hint="start one: dask scheduler, then dask worker "
+                                                "ADDRESS on each machine")]) from None
     try:
         futures = client.map(trial_task, jobs, pure=False)
         for future in as_completed(futures):
-            yield future.result()
+            try:
+                yield future.result()
+            except Exception as exc:  # a worker lost; what finished is kept: rerun resumes
+                raise NetworkError([Diagnostic("worker-failed", f"a Dask worker failed ({exc});"
+                                               " the finished trials are saved, rerun to "
+                                               "resume", None)]) from None
     finally:
         client.close()
         if cluster is not None:
