@@ -151,3 +151,12 @@ def test_a_bad_matrix_file_is_located(tmp_path):
             load(net)
         d = exc.value.diagnostics[0]
         assert d.code == "bad-matrix" and d.line == 9 and words in d.message
+
+
+def test_a_huge_network_is_not_sent_to_graphviz(tmp_path, capsys):
+    from netspec.cli import main
+    p = tmp_path / "big.yaml"
+    p.write_text(BIG.format(n=5000, p=7 / 5000))
+    assert main(["render", str(p), "-o", str(tmp_path / "big.svg")]) == 1
+    assert "too-large" in capsys.readouterr().err
+    assert main(["render", str(p), "-o", str(tmp_path / "big.dot")]) == 0

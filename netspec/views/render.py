@@ -29,6 +29,7 @@ EXC, INH, MUTED = "#b2182b", "#2166ac", "#c8c8c8"
 FILL = {"input": "#fde0c5", "hidden": "#e6f0d8", "motor": "#dbe7f5", None: "#f2f2f2"}
 MODULE_FILL = ["#fff4cc", "#e8e0f5", "#d9f0ee", "#f9dede", "#e3ecd2"]
 FORMATS = ("dot", "svg", "png", "pdf")
+MAX_DRAWN_EDGES = 5000
 
 
 @dataclass
@@ -290,6 +291,12 @@ def render(dot_text: str, path: str | Path) -> Path:
                                        f"of .{', .'.join(FORMATS)}", None)])
     if fmt == "dot":
         return atomic_write(path, lambda fh: fh.write(dot_text))
+    edges = dot_text.count(" -> ")
+    if edges > MAX_DRAWN_EDGES:  # graphviz's layout would run for hours: say so instead
+        raise NetspecError([Diagnostic(
+            "too-large", f"{edges} edges are too many to lay out as .{fmt} (limit "
+            f"{MAX_DRAWN_EDGES})", None, hint="write .dot and lay it out yourself (sfdp), "
+            "or draw a smaller network or one module")])
     require(f"rendering .{fmt}", "graphviz")
     import graphviz
     try:
