@@ -162,3 +162,30 @@ def test_shipped_experiments_load_and_the_schema_accepts_them(capsys):
     for path in shipped:
         assert load_experiment(path).trials
         jsonschema.validate(yaml.safe_load(path.read_text()), schema)
+
+
+def test_network_only_trials_measure_traces_over_a_parameter_sweep(tmp_path):
+    """A `simulate:` experiment needs no physics: the CPG period per MI (controller.md)."""
+    p = tmp_path / "cpg.yaml"
+    p.write_text("netspec-experiment: 1\nnetwork: dung_beetle\nsimulate:\n  steps: 1200\n"
+                 "  measure:\n    - {neuron: CPG.C1, quantity: period, from_step: 300, "
+                 "as: period}\n    - {neuron: PCPG1.out, quantity: rise_steps, from_step: 300}\n"
+                 "grid:\n  behaviour: [forward_walking]\n  parameters: {MI: [0.01, 0.03]}\n"
+                 "expect:\n  - {metric: period, mean_at_most: 88.5, where: {MI: 0.03}}\n"
+                 "  - {metric: period, mean_at_least: 142, where: {MI: 0.01}}\n")
+    assert main(["experiment", str(p), "--out", str(tmp_path / "o")]) == 0
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    by_mi = {c["MI"]: c["metrics"] for c in summary["cells"]}
+    assert by_mi[0.03]["period"]["mean"] == pytest.approx(87.5, abs=0.5)
+    assert by_mi[0.03]["PCPG1.out.rise_steps"]["mean"] == 15
+
+
+def test_sweeps_name_the_networks_parameters_and_neurons(tmp_path, capsys):
+    p = tmp_path / "bad.yaml"
+    p.write_text("netspec-experiment: 1\nnetwork: dung_beetle\nsimulate:\n  steps: 10\n"
+                 "  measure:\n    - {neuron: CPG.C9, quantity: max}\n"
+                 "grid:\n  behaviour: [forward_walking]\n  parameters: {MJ: [0.1]}\n")
+    assert main(["experiment", str(p), "--out", str(tmp_path / "o")]) == 1
+    err = capsys.readouterr().err
+    assert f"{p}:6:16: error[unknown-neuron]" in err and "'CPG.C1'" in err
+    assert f"{p}:9:16: error[unknown-parameter]" in err and "did you mean 'MI'" in err

@@ -37,31 +37,79 @@ def identity(experiment: Experiment) -> dict:
     return {"settings": spec, "network_sha256": sha, "overlays_sha256": overlays}
 
 
-def _network(experiment_network: str, overlays: tuple[str, ...]):
-    key = (experiment_network, overlays)
+def _network(experiment_network: str, overlays: tuple[str, ...], sweep: tuple = ()):
+    """The network with its overlays and this trial's swept parameters (cached per worker)."""
+    key = (experiment_network, overlays, sweep)
     if key not in _CACHE:
         from ..pipeline import load, load_overlay
         name = load(experiment_network).name
         params: dict[str, float] = {}
         for o in overlays:
             params.update(load_overlay(o, name))
+        params.update(dict(sweep))
         _CACHE[key] = load(experiment_network, params or None)
     return _CACHE[key]
 
 
+def measure(values, quantity: str) -> float | None:
+    """One number from a trace (see spec.Measure); None where it is undefined."""
+    import numpy as np
+    x = np.asarray(values, dtype=float)
+    if len(x) < 2:
+        return None
+    if quantity in ("mean", "min", "max"):
+        return float(getattr(x, quantity)())
+    if quantity == "amplitude":
+        return float((x.max() - x.min()) / 2)
+    if quantity == "period":
+        mid = (x.max() + x.min()) / 2
+        up = np.flatnonzero((x[:-1] < mid) & (x[1:] >= mid))
+        if len(up) < 2:
+            return None
+        at = up + (mid - x[up]) / (x[up + 1] - x[up])  # crossings between steps
+        return float(np.mean(np.diff(at)))
+    d = np.sign(np.diff(x))  # rise_steps / fall_steps: the runs of one direction
+    runs, cur, n = [], d[0], 0
+    for s in d:
+        if s == cur or s == 0:
+            n += 1
+        else:
+            runs.append((cur, n))
+            cur, n = s, 1
+    want = 1 if quantity == "rise_steps" else -1
+    lengths = [n for s, n in runs[1:] if s == want]  # the first run may be cut
+    return float(np.median(lengths)) if lengths else None
+
+
+def _simulate(network, trial: Trial, simulate: dict) -> dict:
+    from ..engine import Engine
+    trace = Engine(network.compile()).run(simulate["steps"], behaviour=trial.behaviour)
+    metrics: dict = {"behaviour": trial.behaviour, "seed": trial.seed, "success": True}
+    for m in simulate["measure"]:
+        name = m["as"] or f"{m['neuron']}.{m['quantity']}"
+        metrics[name] = measure(trace[m["neuron"]][m["from_step"]:], m["quantity"])
+        if metrics[name] is None:
+            metrics["success"] = False
+    return metrics
+
+
 def trial_task(job: tuple) -> dict:
-    """One trial in a worker: (network, overlays, duration, trial fields) -> record."""
-    network_file, overlays, duration, trial_fields, ident = job
-    trial = Trial(**trial_fields)
+    """One trial in a worker: (network, overlays, duration, simulate, trial fields, identity)
+    -> its record."""
+    network_file, overlays, duration, simulate, trial_fields, ident = job
+    trial = Trial.of(trial_fields)
     started = time.perf_counter()
     record = {"trial": trial_fields, "key": trial.key, "identity": ident}
     try:
-        from ..robot.trial import RunConfig, simulate_robot
-        network = _network(network_file, overlays)
-        result = simulate_robot(network, RunConfig(
-            behaviour=trial.behaviour, scene=trial.scene, slope_deg=trial.slope_deg,
-            duration_s=duration, seed=trial.seed))
-        record["metrics"] = strict(result.metrics)
+        network = _network(network_file, overlays, trial.params)
+        if simulate is not None:
+            record["metrics"] = strict(_simulate(network, trial, simulate))
+        else:
+            from ..robot.trial import RunConfig, simulate_robot
+            result = simulate_robot(network, RunConfig(
+                behaviour=trial.behaviour, scene=trial.scene, slope_deg=trial.slope_deg,
+                duration_s=duration, seed=trial.seed))
+            record["metrics"] = strict(result.metrics)
         record["error"] = None
     except Exception as exc:  # a failed trial is a result, not a crash of the battery
         record["metrics"] = {"success": False}
@@ -77,9 +125,27 @@ def check(experiment: Experiment) -> None:
     from ..diagnostics import did_you_mean
     problems = []
     node = experiment.node
-    if network.resolved.robot is None:
+
+    def at(*path):
+        return node.at(path)[0] if node else None
+
+    if network.resolved.robot is None and experiment.spec.simulate is None:
         problems.append(Diagnostic("no-robot", f"network {network.name!r} has no robot "
-                                   "binding", node.at(("network",))[0] if node else None))
+                                   "binding", at("network")))
+    for name in experiment.spec.grid.parameters:
+        if name not in network.parameters:
+            problems.append(Diagnostic("unknown-parameter", f"grid.parameters: network "
+                                       f"{network.name!r} has no parameter {name!r}",
+                                       node.key_at(("grid", "parameters", name)) if node
+                                       else None,
+                                       hint=did_you_mean(name, network.parameters)))
+    if experiment.spec.simulate is not None:
+        for i, m in enumerate(experiment.spec.simulate.measure):
+            if m.neuron not in network.neurons:
+                problems.append(Diagnostic("unknown-neuron", f"measure: network "
+                                           f"{network.name!r} has no neuron {m.neuron!r}",
+                                           at("simulate", "measure", i, "neuron"),
+                                           hint=did_you_mean(m.neuron, network.neurons)))
     for i, b in enumerate(experiment.spec.grid.behaviour):
         if b not in network.behaviours:
             problems.append(Diagnostic(
@@ -145,15 +211,18 @@ def run_experiment(experiment: Experiment, out, workers: int | None = None,
                    force: bool = False, progress=None, scheduler: str | None = None
                    ) -> list[dict]:
     from ..extras import require
-    require("netspec experiment", "mujoco", *(["distributed"] if scheduler else []))
+    require("netspec experiment", *([] if experiment.spec.simulate else ["mujoco"]),
+            *(["distributed"] if scheduler else []))
     check(experiment)
     ident = identity(experiment)
     store = Store.open(out, ident | {"netspec": __version__}, force)
     records = store.records()
     done = {r["key"] for r in records if r.get("identity") == ident}
     todo = [t for t in experiment.trials if t.key not in done]
-    jobs = [(experiment.network, experiment.overlays, experiment.spec.duration_s, asdict(t),
-             ident) for t in todo]
+    simulate = experiment.spec.simulate.model_dump(by_alias=True) \
+        if experiment.spec.simulate else None
+    jobs = [(experiment.network, experiment.overlays, experiment.spec.duration_s, simulate,
+             asdict(t), ident) for t in todo]
     finished = len(experiment.trials) - len(todo)
     if progress is not None:
         progress(finished, len(experiment.trials))

@@ -43,6 +43,8 @@ class Grid(_Model):
         ["flat"], min_length=1, description="scenes (docs/running.md)")
     slope_deg: list[float] = Field([0.0], min_length=1, description="ramp angles, 0-30")
     seed: list[int] = Field([0], min_length=1, description="seeds (0 = nominal)")
+    parameters: dict[str, list[float]] = Field(default_factory=dict, description=(
+        "network parameters to sweep: NAME: [values] (each value a grid dimension)"))
 
     @model_validator(mode="after")
     def _ranges(self) -> Grid:
@@ -88,6 +90,33 @@ class Expectation(_Model):
         return f"{self.metric} {name.replace('_', ' ')} {value:g}{where}"
 
 
+QUANTITIES = ("period", "amplitude", "mean", "min", "max", "rise_steps", "fall_steps")
+
+
+class Measure(_Model):
+    """A number taken from one neuron's trace of a network-only trial."""
+
+    neuron: str = Field(description="a neuron of the network (dotted inside instances)")
+    quantity: Literal[QUANTITIES] = Field(description=(
+        "period (steps between upward crossings of the trace's mid level, interpolated), "
+        "amplitude ((max - min) / 2), mean, min, max, rise_steps / fall_steps (median length "
+        "of its rising / falling runs: a sawtooth's ramps)"))
+    from_step: int = Field(0, ge=0, description="ignore the steps before this one (start-up)")
+    name: str | None = Field(None, alias="as", description="the metric's name (default "
+                             "NEURON.QUANTITY)")
+
+    @property
+    def metric(self) -> str:
+        return self.name or f"{self.neuron}.{self.quantity}"
+
+
+class Simulate(_Model):
+    """Network-only trials (no physics): step the network and measure its traces."""
+
+    steps: int = Field(ge=1, le=1_000_000, description="network steps per trial")
+    measure: list[Measure] = Field(min_length=1)
+
+
 class ExperimentSpec(_Model):
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
@@ -98,9 +127,20 @@ class ExperimentSpec(_Model):
                          "network's name")
     overlays: list[str] = Field(default_factory=list, description="parameter overlays "
                                 "(netspec tune), applied in order")
-    duration_s: float = Field(gt=0, le=3600, description="closed-loop time of each trial")
+    duration_s: float | None = Field(None, gt=0, le=3600, description="closed-loop time of "
+                                     "each trial (MuJoCo)")
+    simulate: Simulate | None = Field(None, description="instead of duration_s: network-only "
+                                      "trials, measured on their traces")
     grid: Grid
     expect: list[Expectation] = Field(default_factory=list)
+
+    @model_validator(mode="after")
+    def _kind(self) -> ExperimentSpec:
+        if (self.duration_s is None) == (self.simulate is None):
+            raise PydanticCustomError("bad-value", "an experiment needs exactly one of "
+                                      "'duration_s' (robot trials) or 'simulate' (network "
+                                      "only)")
+        return self
 
 
 @dataclass(frozen=True)
@@ -109,14 +149,23 @@ class Trial:
     scene: str
     slope_deg: float
     seed: int
+    params: tuple[tuple[str, float], ...] = ()  # swept network parameters, by name
+
+    @classmethod
+    def of(cls, fields: dict) -> Trial:
+        """From its JSON form (a record's `trial`)."""
+        return cls(fields["behaviour"], fields["scene"], float(fields["slope_deg"]),
+                   int(fields["seed"]), tuple((k, float(v)) for k, v in fields.get("params",
+                                                                                ())))
 
     @property
     def key(self) -> str:
-        return f"{self.behaviour}|{self.scene}|{self.slope_deg:g}|{self.seed}"
+        extra = "".join(f"|{k}={v:g}" for k, v in self.params)
+        return f"{self.behaviour}|{self.scene}|{self.slope_deg:g}|{self.seed}{extra}"
 
     @property
-    def cell(self) -> tuple[str, str, float]:
-        return (self.behaviour, self.scene, self.slope_deg)
+    def cell(self) -> tuple:
+        return (self.behaviour, self.scene, self.slope_deg, self.params)
 
 
 @dataclass(frozen=True)
@@ -149,13 +198,23 @@ def load_experiment(path: str | Path) -> Experiment:
                      for i, o in enumerate(spec.overlays))
     g = spec.grid
     count = len(g.behaviour) * len(g.scene) * len(g.slope_deg) * len(g.seed)
+    for values in g.parameters.values():
+        count *= max(1, len(values))
     if count > MAX_TRIALS:
         raise NetworkError([Diagnostic("too-large", f"the grid makes {count} trials (limit "
                                        f"{MAX_TRIALS})", node.at(("grid",))[0])])
-    # scenes without a ramp ignore the slope: one trial per seed there, at 0
+    names = sorted(g.parameters)
+    sweeps = [tuple(zip(names, combo)) for combo in
+              itertools.product(*(g.parameters[n] for n in names))]
+    network_only = spec.simulate is not None
+    # scenes without a ramp ignore the slope (and network-only trials the scene): one trial
+    # per seed there, at 0
     trials = tuple(dict.fromkeys(
-        Trial(b, s, float(a) if s in ("slope", "ball_slope") else 0.0, int(k))
-        for b, s, a, k in itertools.product(g.behaviour, g.scene, g.slope_deg, g.seed)))
+        Trial(b, "none" if network_only else s,
+              float(a) if s in ("slope", "ball_slope") and not network_only else 0.0, int(k),
+              tuple((n, float(v)) for n, v in p))
+        for b, s, a, k, p in itertools.product(g.behaviour, g.scene, g.slope_deg, g.seed,
+                                               sweeps)))
     return Experiment(str(path), spec.name or Path(path).stem, spec, network, overlays,
                       trials, node)
 

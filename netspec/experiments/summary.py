@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 
-from .spec import Expectation, Experiment
+from .spec import Expectation, Experiment, Trial
 
 
 def flatten(metrics: dict, prefix: str = "") -> dict[str, float | bool]:
@@ -29,17 +29,18 @@ def flatten(metrics: dict, prefix: str = "") -> dict[str, float | bool]:
 
 
 def _cell_label(cell: tuple) -> str:
-    behaviour, scene, slope = cell
-    return f"{behaviour} / {scene}" + (f" {slope:g} deg" if scene.endswith("slope") else "")
+    behaviour, scene, slope, params = cell
+    label = behaviour if scene == "none" else f"{behaviour} / {scene}"
+    label += f" {slope:g} deg" if scene.endswith("slope") else ""
+    return label + "".join(f", {k} = {v:g}" for k, v in params)
 
 
 def summarize(experiment: Experiment, records: list[dict]) -> dict:
     by_cell: dict[tuple, list[dict]] = defaultdict(list)
     for r in records:
-        t = r["trial"]
-        by_cell[(t["behaviour"], t["scene"], float(t["slope_deg"]))].append(r)
+        by_cell[Trial.of(r["trial"]).cell].append(r)
     cells = []
-    for cell in sorted(by_cell, key=lambda c: (c[0], c[1], c[2])):
+    for cell in sorted(by_cell):
         rs = sorted(by_cell[cell], key=lambda r: r["trial"]["seed"])
         values: dict[str, list] = defaultdict(list)
         for r in rs:
@@ -51,7 +52,7 @@ def summarize(experiment: Experiment, records: list[dict]) -> dict:
             stats[k] = {"n": len(nums), "mean": sum(nums) / len(nums), "min": min(nums),
                         "max": max(nums)}
         cells.append({"behaviour": cell[0], "scene": cell[1], "slope_deg": cell[2],
-                      "label": _cell_label(cell), "n": len(rs),
+                      **dict(cell[3]), "label": _cell_label(cell), "n": len(rs),
                       "seeds": [r["trial"]["seed"] for r in rs],
                       "success": stats.get("success", {}).get("mean", 0.0),
                       "errors": [r["error"] for r in rs if r.get("error")], "metrics": stats})
