@@ -23,16 +23,17 @@ run: $(STAMP)
 	rm -rf out/run out/run.partial out/run.mp4
 	MUJOCO_GL=egl $(BIN)/netspec run --out out/run --video out/run.mp4
 
-# Every trial of the experiments page (seeds 0-9, all behaviours, slopes 0-25 deg): ~5 min.
-trials: $(STAMP)
-	MUJOCO_GL=egl $(BIN)/python tools/trials.py
-
-# The shipped experiment files (the paper's Figs. 6, 7 and 10 as data; docs/running.md):
-# results, summaries and reports in out/experiments/<name>/, resumed if interrupted.
+# The shipped experiment files (one per paper figure; docs/running.md): results, summaries and
+# reports in out/experiments/<name>/, resumed if interrupted.
 experiments: $(STAMP)
 	for f in experiments/*.yaml; do \
 	  MUJOCO_GL=egl $(BIN)/netspec experiment $$f --out out/experiments/$$(basename $$f .yaml) \
 	    || exit 1; done
+
+# Every shipped experiment (~5 min on 2 cores), then docs/experiments.md and its figures
+# rewritten from their results (refused unless every trial is there, as shipped).
+trials: experiments
+	MUJOCO_GL=egl $(BIN)/python tools/experiments_page.py
 
 test: $(STAMP)
 	$(BIN)/ruff check netspec tests tools examples

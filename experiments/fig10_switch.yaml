@@ -12,6 +12,7 @@ grid:
   scene: [ball_slope]
   slope_deg: [0, 15]
   seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+report: [first_switch_s, switch_count, ball_uphill_m]
 expect:
   - {metric: first_switch_s, max_at_most: 30, where: {slope_deg: 15}, paper: "switches on the slope"}
   - {metric: ball_uphill_m, min_at_least: 0.5, where: {slope_deg: 15}}

@@ -13,6 +13,7 @@ simulate:
 grid:
   behaviour: [forward_walking]
   parameters: {MI: [0.01, 0.03, 0.05, 0.1]}
+report: [cpg_period_steps, cpg_amplitude]
 expect:
   - {metric: cpg_period_steps, mean_at_least: 86.5, where: {MI: 0.03}, paper: "MI = 0.03 (87.5 steps, controller.md)"}
   - {metric: cpg_period_steps, mean_at_most: 88.5, where: {MI: 0.03}, paper: "MI = 0.03 (87.5 steps, controller.md)"}

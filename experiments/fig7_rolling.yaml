@@ -12,6 +12,7 @@ grid:
   scene: [ball_slope]
   slope_deg: [0, 5, 10, 15, 20, 25, 30]
   seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+report: [ball_displacement_m, ball_uphill_m, time_to_uphill_0_5_m_s, first_switch_s, switch_count]
 expect:
   - {metric: success, fraction_at_least: 1.0, where: {slope_deg: 0}, paper: "100 %"}
   - {metric: success, fraction_at_least: 1.0, where: {slope_deg: 5}, paper: "100 %"}

@@ -10,6 +10,7 @@ grid:
   behaviour: [forward_walking, backward_walking]
   scene: [flat]
   seed: [0, 1, 2]
+report: [duty_factor.FL, duty_factor.ML, duty_factor.HL, duty_factor.FR, duty_factor.MR, duty_factor.HR]
 expect:
   - {metric: success, fraction_at_least: 1.0}
   - {metric: duty_factor.FL, min_at_least: 0.3, paper: "tripod gait"}

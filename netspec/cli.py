@@ -550,8 +550,10 @@ def cmd_experiment(args) -> int:
     from .artifacts import atomic_write, write_json
     from .experiments.runner import run_experiment
     from .experiments.spec import load_experiment
-    from .experiments.summary import failed, markdown, summarize
+    from .experiments.summary import failed, markdown, md_escape, summarize
     experiment = load_experiment(args.file)
+    if experiment.spec.expect:
+        require("netspec experiment (its report's figure)", "matplotlib")
     bar = _Bar(len(experiment.trials), "trials", "experiment")
     try:
         records = run_experiment(experiment, args.out, args.workers, args.force,
@@ -562,12 +564,16 @@ def cmd_experiment(args) -> int:
     summary = summarize(experiment, records)
     out = Path(args.out)
     write_json(out / "summary.json", summary)
+    figure = None
+    if summary["expectations"] and summary["cells"]:
+        from .views.plots import plot_experiment
+        figure = plot_experiment(out / "report.png", summary).name
     atomic_write(out / "report.md", lambda fh: fh.write(
-        f"# {experiment.name}\n\n" + markdown(summary)))
+        f"# {md_escape(experiment.name)}\n\n" + markdown(summary, figure)))
     errors = sum(len(c["errors"]) for c in summary["cells"])
     print(f"{experiment.name}: {summary['trials']}/{summary['expected_trials']} trials in "
           f"{len(summary['cells'])} cells" + (f", {errors} failed to run" if errors else "")
-          + f" -> {out}/summary.json, report.md")
+          + f" -> {out}/summary.json, report.md" + (f", {figure}" if figure else ""))
     for cell in summary["cells"]:
         print(f"  {cell['label']}: success {cell['success'] * 100:.0f} % of {cell['n']}")
     bad = failed(summary)

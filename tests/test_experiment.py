@@ -189,3 +189,40 @@ def test_sweeps_name_the_networks_parameters_and_neurons(tmp_path, capsys):
     err = capsys.readouterr().err
     assert f"{p}:6:16: error[unknown-neuron]" in err and "'CPG.C1'" in err
     assert f"{p}:9:16: error[unknown-parameter]" in err and "did you mean 'MI'" in err
+
+
+def test_the_report_has_its_table_per_cell_and_a_real_figure(tmp_path, capsys):
+    """report.md: the expectations (paper | ours | n), the `report` metrics per cell as mean
+    (min .. max), and report.png drawn from the same summary; text from the file is escaped
+    for Markdown and shown literally by matplotlib ($ would start a formula)."""
+    p = tmp_path / "cpg.yaml"
+    p.write_text("netspec-experiment: 1\nname: cpg $\\frac | <b>\nnetwork: dung_beetle\n"
+                 "simulate:\n  steps: 600\n  measure:\n"
+                 "    - {neuron: CPG.C1, quantity: period, from_step: 300, as: period}\n"
+                 "grid:\n  behaviour: [forward_walking]\n  parameters: {MI: [0.01, 0.03]}\n"
+                 "report: [period, nonexistent]\n"
+                 "expect:\n  - {metric: period, mean_at_most: 88.5, where: {MI: 0.03}, "
+                 "paper: '87.5 | steps'}\n")
+    assert main(["experiment", str(p), "--out", str(tmp_path / "o")]) == 0
+    report = (tmp_path / "o" / "report.md").read_text()
+    assert "| period \\| nonexistent |" not in report  # the metrics are separate columns
+    assert "| cell | n | success | period | nonexistent |" in report
+    assert "| forward_walking, MI = 0.03 | 1 | 100 % | 87.5 | - |" in report
+    assert "| 87.5 \\| steps |" in report and "<b>" not in report
+    assert "![The metrics checked, per cell](report.png)" in report
+    png = (tmp_path / "o" / "report.png").read_bytes()
+    assert png.startswith(b"\x89PNG") and len(png) > 5000
+
+
+def test_the_experiments_page_refuses_results_that_are_not_the_shipped_battery(tmp_path):
+    """tools/experiments_page.py writes nothing from a smoke run or an unfinished folder."""
+    page = ROOT / "docs" / "experiments.md"
+    before = page.read_bytes()
+    (tmp_path / "fig3_cpg").mkdir()
+    (tmp_path / "fig3_cpg" / "trials.jsonl").write_text("")
+    done = subprocess.run([sys.executable, str(ROOT / "tools" / "experiments_page.py"),
+                           "--results", str(tmp_path)], capture_output=True, text=True)
+    assert done.returncode == 1
+    assert "not writing the experiments page" in done.stderr
+    assert "fig7_rolling: 70 of 70 trials not run" in done.stderr
+    assert page.read_bytes() == before

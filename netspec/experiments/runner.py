@@ -31,7 +31,8 @@ _CACHE: dict = {}
 
 def identity(experiment: Experiment) -> dict:
     spec = experiment.spec.model_dump(mode="json", by_alias=True, exclude={"expect", "name",
-                                                                           "description"})
+                                                                           "description",
+                                                                           "report"})
     sha = hashlib.sha256(open(experiment.network, "rb").read()).hexdigest()
     overlays = [hashlib.sha256(open(o, "rb").read()).hexdigest() for o in experiment.overlays]
     return {"settings": spec, "network_sha256": sha, "overlays_sha256": overlays}

@@ -133,6 +133,9 @@ class ExperimentSpec(_Model):
                                       "trials, measured on their traces")
     grid: Grid
     expect: list[Expectation] = Field(default_factory=list)
+    report: list[str] = Field(default_factory=list, max_length=12, description=(
+        "metrics tabulated per grid cell in the report (mean, min .. max), beside the "
+        "expectations"))
 
     @model_validator(mode="after")
     def _kind(self) -> ExperimentSpec:

@@ -5,7 +5,8 @@ Contract: `summarize(experiment, records)` returns plain JSON data: for every gr
 dotted: `leg_on_ball_fraction.HL`), the mean, min and max (booleans: the fraction true); and
 every expectation with the cells it applies to, the value found and pass/fail. An expectation
 that applies to no cell, or to a metric no trial has, fails. `failed(summary)` lists the
-labels of the failed expectations; `markdown(summary)` is the table paper | ours | n.
+labels of the failed expectations; `markdown(summary)` is the report: the table paper | ours | n, and
+per cell the metrics the experiment's `report` names (mean, min .. max).
 """
 
 from __future__ import annotations
@@ -57,7 +58,11 @@ def summarize(experiment: Experiment, records: list[dict]) -> dict:
                       "success": stats.get("success", {}).get("mean", 0.0),
                       "errors": [r["error"] for r in rs if r.get("error")], "metrics": stats})
     checks = [_check(e, cells) for e in experiment.spec.expect]
-    return {"experiment": experiment.name, "trials": len(records),
+    spec = experiment.spec
+    each = (f"{spec.duration_s:g} s closed loop" if spec.duration_s is not None
+            else f"{spec.simulate.steps} network steps")
+    return {"experiment": experiment.name, "description": spec.description,
+            "trial_length": each, "report": list(spec.report), "trials": len(records),
             "expected_trials": len(experiment.trials), "cells": cells, "expectations": checks,
             "passed": all(c["pass"] for c in checks)}
 
@@ -97,7 +102,7 @@ def failed(summary: dict) -> list[str]:
     return [c["expectation"] for c in summary["expectations"] if not c["pass"]]
 
 
-def _md(text: str) -> str:
+def md_escape(text: str) -> str:
     """Text from an experiment or network file inside a Markdown table cell: no line breaks or
     control characters, and |, <, >, & escaped so it can neither end the cell nor add HTML."""
     text = "".join(c if c.isprintable() else " " for c in str(text))
@@ -105,13 +110,35 @@ def _md(text: str) -> str:
             .replace("|", "\\|"))
 
 
-def markdown(summary: dict) -> str:
-    """One row per expectation and cell: what the paper says, what we found, over how many."""
-    rows = ["| expectation | cell | paper | ours | n | |", "|---|---|---|---|---|---|"]
+def _spread(stat: dict | None) -> str:
+    if stat is None:
+        return "-"
+    if stat["min"] == stat["max"]:
+        return f"{stat['mean']:.3g}"
+    return f"{stat['mean']:.3g} ({stat['min']:.3g} .. {stat['max']:.3g})"
+
+
+def markdown(summary: dict, figure: str | None = None) -> str:
+    """The report: one row per expectation and cell (what the paper says, what we found, over
+    how many), then the figure if there is one."""
+    rows = [f"{summary['trials']} trials of {md_escape(summary.get('trial_length', '?'))} each, "
+            f"{len(summary['cells'])} cells; "
+            + ("every expectation met" if summary["passed"] else
+               f"{len(failed(summary))} expectation(s) FAILED") + ".", "",
+            "| expectation | cell | paper | ours | n | |", "|---|---|---|---|---|---|"]
     for c in summary["expectations"]:
         for r in c["cells"] or [{"cell": "(no cell)", "value": None, "n": 0, "pass": False}]:
             ours = "-" if r["value"] is None else f"{r['value']:.3g}"
-            rows.append(f"| {_md(c['expectation'])} | {_md(r['cell'])} | "
-                        f"{_md(c['paper'] or '-')} | {ours} | {r['n']} | "
+            rows.append(f"| {md_escape(c['expectation'])} | {md_escape(r['cell'])} | "
+                        f"{md_escape(c['paper'] or '-')} | {ours} | {r['n']} | "
                         f"{'ok' if r['pass'] else 'FAILED'} |")
+    if summary.get("report"):
+        rows += ["", "| cell | n | success | " + " | ".join(map(md_escape, summary["report"])) + " |",
+                 "|---|---|---|" + "---|" * len(summary["report"])]
+        for cell in summary["cells"]:
+            rows.append(f"| {md_escape(cell['label'])} | {cell['n']} | {cell['success'] * 100:.0f} % | "
+                        + " | ".join(_spread(cell["metrics"].get(m)) for m in summary["report"])
+                        + " |")
+    if figure:
+        rows += ["", f"![The metrics checked, per cell]({figure})"]
     return "\n".join(rows) + "\n"

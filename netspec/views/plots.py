@@ -6,6 +6,8 @@
     joints.png       joint angles of every leg and the gait diagram, stance shaded (Figs. 8-9)
     inclination.png  body inclination BS with the behaviour switches marked, and the ball's
                      progress up the ramp (Fig. 10; ball scenes)
+  plot_experiment  the figure of an experiment's report: the checked metrics per grid cell
+                   against their bounds
 """
 
 from __future__ import annotations
@@ -189,3 +191,60 @@ def _inclination(path, s, col, result, title):
     ax.set_title(f"{title}: body inclination and behaviour switches", fontsize=10)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def _plain(text: str) -> str:
+    """Text from a user's file as matplotlib shows it literally ($ would start mathtext, and a
+    malformed formula fails the whole figure)."""
+    return str(text).replace("$", r"\$")
+
+
+def plot_experiment(path: str | Path, summary: dict) -> Path:
+    """The figure of an experiment's report (`summary` as experiments.summary makes it): one
+    panel per metric the expectations check; per grid cell the mean over its trials, a whisker
+    from the smallest to the largest, and each bound as a tick (green met, red failed)."""
+    plt = _plt()
+    metrics = list(dict.fromkeys(c["metric"] for c in summary["expectations"]))
+    if not metrics:
+        raise ValueError("an experiment without expectations has no figure")
+    labels = [_plain(c["label"]) for c in summary["cells"]]
+    at = {c["label"]: i for i, c in enumerate(summary["cells"])}
+    fig, axes = plt.subplots(len(metrics), 1, squeeze=False, sharex=True,
+                             figsize=(max(6.0, 1.1 * len(labels) + 2), 2.6 * len(metrics) + 1.2))
+    for ax, metric in zip(axes[:, 0], metrics):
+        stats = [c["metrics"].get(metric) for c in summary["cells"]]
+        xs = [i for i, s in enumerate(stats) if s is not None]
+        mean = np.array([stats[i]["mean"] for i in xs])
+        low = mean - np.array([stats[i]["min"] for i in xs])
+        high = np.array([stats[i]["max"] for i in xs]) - mean
+        fraction = any(c["metric"] == metric and c["bound"].startswith("fraction")
+                       for c in summary["expectations"])
+        # a boolean metric: the bar is the fraction of trials where it is true, no whisker
+        ax.bar(xs, mean, width=0.6, color="#9ecae1", capsize=3, ecolor="#555555",
+               yerr=None if fraction else [low, high])
+        for check in summary["expectations"]:
+            if check["metric"] != metric:
+                continue
+            for r in check["cells"]:
+                ax.plot([at[r["cell"]] - 0.4, at[r["cell"]] + 0.4], [check["limit"]] * 2,
+                        color="#1a9850" if r["pass"] else "#d73027", lw=2.2)
+        ax.set_ylabel(_plain(("fraction " if fraction else "") + metric), fontsize=8)
+        if fraction:
+            ax.set_ylim(-0.04, 1.08)
+        ax.grid(alpha=0.3, axis="y")
+    axes[-1, 0].set_xticks(range(len(labels)))
+    axes[-1, 0].set_xticklabels(labels, rotation=25, ha="right", fontsize=8)
+    n = sorted({c["n"] for c in summary["cells"]})
+    fig.suptitle(f"{_plain(summary['experiment'])}: {summary['trials']} trials of "
+                 f"{_plain(summary.get('trial_length', '?'))}, n = "
+                 f"{'/'.join(map(str, n))} per cell", fontsize=10)
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    fig.legend([Patch(color="#9ecae1"), Line2D([], [], color="#1a9850", lw=2.2),
+                Line2D([], [], color="#d73027", lw=2.2)],
+               ["mean over trials (whisker: min .. max; booleans: fraction true)", "bound met",
+                "bound failed"],
+               loc="upper center", ncol=3, fontsize=7, frameon=False,
+               bbox_to_anchor=(0.5, 1 - 0.5 / fig.get_figheight()))
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.75 / fig.get_figheight()))
+    return _save(fig, Path(path))
