@@ -565,8 +565,13 @@ def cmd_experiment(args) -> int:
     out = Path(args.out)
     write_json(out / "summary.json", summary)
     figure = None
-    if summary["expectations"] and summary["cells"]:
-        from .views.plots import plot_experiment
+    from .views.plots import MAX_DRAWN_CELLS, MAX_DRAWN_METRICS, plot_experiment
+    panels = len({c["metric"] for c in summary["expectations"]})
+    if len(summary["cells"]) > MAX_DRAWN_CELLS or panels > MAX_DRAWN_METRICS:
+        print(f"note: report.png not drawn ({len(summary['cells'])} cells, {panels} checked "
+              f"metrics; it draws at most {MAX_DRAWN_CELLS} and {MAX_DRAWN_METRICS})",
+              file=sys.stderr)
+    elif panels and summary["cells"]:
         figure = plot_experiment(out / "report.png", summary).name
     atomic_write(out / "report.md", lambda fh: fh.write(
         f"# {md_escape(experiment.name)}\n\n" + markdown(summary, figure)))

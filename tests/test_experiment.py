@@ -126,6 +126,7 @@ def test_another_experiment_does_not_mix_in_unless_forced(tmp_path, capsys):
     ("  seed: [0]\nexpect:\n  - {metric: success}\n", "bad-value", 10),
     ("  seed: [0]\nexpect:\n  - {metric: success, min_at_least: 1, max_at_most: 2}\n",
      "bad-value", 10),
+    ("  seed: [0]\nexpect:\n  - {metric: success, min_at_least: .nan}\n", "wrong-type", 10),
 ])
 def test_bad_experiment_files_get_located_errors(tmp_path, capsys, body, code, line):
     p = tmp_path / "bad.yaml"
@@ -226,3 +227,17 @@ def test_the_experiments_page_refuses_results_that_are_not_the_shipped_battery(t
     assert "not writing the experiments page" in done.stderr
     assert "fig7_rolling: 70 of 70 trials not run" in done.stderr
     assert page.read_bytes() == before
+
+
+def test_a_grid_too_large_to_draw_keeps_its_tables_and_says_so(tmp_path, capsys):
+    p = tmp_path / "wide.yaml"
+    mis = ", ".join(f"{0.01 + 0.001 * i:.3f}" for i in range(61))
+    p.write_text("netspec-experiment: 1\nnetwork: dung_beetle\nsimulate:\n  steps: 20\n"
+                 "  measure:\n    - {neuron: CPG.C1, quantity: max, as: m}\n"
+                 f"grid:\n  behaviour: [forward_walking]\n  parameters: {{MI: [{mis}]}}\n"
+                 "expect:\n  - {metric: m, max_at_most: 1.0}\n")
+    assert main(["experiment", str(p), "--out", str(tmp_path / "o")]) == 0
+    assert "report.png not drawn (61 cells" in capsys.readouterr().err
+    assert not (tmp_path / "o" / "report.png").exists()
+    report = (tmp_path / "o" / "report.md").read_text()
+    assert "61 trials" in report and "report.png" not in report

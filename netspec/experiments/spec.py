@@ -58,6 +58,9 @@ class Grid(_Model):
 class Expectation(_Model):
     """A bound on one metric in every grid cell it applies to (`where` narrows them)."""
 
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True,
+                              validate_default=True, allow_inf_nan=False)  # a bound is a number
+
     metric: str = Field(description="a metrics.json key; nested ones dotted "
                         "(leg_on_ball_fraction.HL)")
     fraction_at_least: float | None = Field(None, description="boolean metric: the fraction "

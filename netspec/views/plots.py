@@ -199,6 +199,12 @@ def _plain(text: str) -> str:
     return str(text).replace("$", r"\$")
 
 
+# beyond these an experiment's figure would be unreadable (and, large enough, more pixels than
+# matplotlib can allocate): the report keeps its tables and says why there is no figure
+MAX_DRAWN_CELLS = 60
+MAX_DRAWN_METRICS = 12
+
+
 def plot_experiment(path: str | Path, summary: dict) -> Path:
     """The figure of an experiment's report (`summary` as experiments.summary makes it): one
     panel per metric the expectations check; per grid cell the mean over its trials, a whisker
