@@ -23,7 +23,7 @@ from multiprocessing import get_context
 from .. import __version__
 from ..artifacts import strict
 from ..diagnostics import Diagnostic, NetworkError
-from .spec import Experiment, Trial
+from .spec import Experiment, Simulate, Trial
 from .store import Store
 
 _CACHE: dict = {}
@@ -82,14 +82,13 @@ def measure(values, quantity: str) -> float | None:
     return float(np.median(lengths)) if lengths else None
 
 
-def _simulate(network, trial: Trial, simulate: dict) -> dict:
+def _simulate(network, trial: Trial, simulate: Simulate) -> dict:
     from ..engine import Engine
-    trace = Engine(network.compile()).run(simulate["steps"], behaviour=trial.behaviour)
+    trace = Engine(network.compile()).run(simulate.steps, behaviour=trial.behaviour)
     metrics: dict = {"behaviour": trial.behaviour, "seed": trial.seed, "success": True}
-    for m in simulate["measure"]:
-        name = m["as"] or f"{m['neuron']}.{m['quantity']}"
-        metrics[name] = measure(trace[m["neuron"]][m["from_step"]:], m["quantity"])
-        if metrics[name] is None:
+    for m in simulate.measure:
+        metrics[m.metric] = measure(trace[m.neuron][m.from_step:], m.quantity)
+        if metrics[m.metric] is None:
             metrics["success"] = False
     return metrics
 
@@ -220,8 +219,7 @@ def run_experiment(experiment: Experiment, out, workers: int | None = None,
     records = store.records()
     done = {r["key"] for r in records if r.get("identity") == ident}
     todo = [t for t in experiment.trials if t.key not in done]
-    simulate = experiment.spec.simulate.model_dump(by_alias=True) \
-        if experiment.spec.simulate else None
+    simulate = experiment.spec.simulate  # frozen, pickled to the workers as it is
     jobs = [(experiment.network, experiment.overlays, experiment.spec.duration_s, simulate,
              asdict(t), ident) for t in todo]
     finished = len(experiment.trials) - len(todo)
