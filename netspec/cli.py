@@ -109,6 +109,14 @@ def _number(lo: float, hi: float, *, open_low: bool = False):
     return parse
 
 
+def _slope_list(text: str) -> tuple[float, ...]:
+    one = _number(0, 30)
+    values = tuple(one(x) for x in text.split(","))
+    if len(values) > 30:
+        raise argparse.ArgumentTypeError("at most 30 ramp angles")
+    return values
+
+
 def _seed_list(text: str) -> tuple[int, ...]:
     try:
         seeds = tuple(int(k) for k in text.split(","))
@@ -408,7 +416,12 @@ def add_run(p):
     p.add_argument("--duration", type=_number(0, 3600, open_low=True), default=RUN.duration_s,
                    metavar="SECONDS", help="closed-loop time")
     p.add_argument("--seed", type=_whole(0, 2**32 - 1), default=RUN.seed, metavar="K",
-                   help="0 = nominal start; K > 0 perturbs the start (see docs/running.md)")
+                   help="draws the start pose, CPG phase, frictions, ball mass, servo gains "
+                   "and sensor noise (docs/running.md)")
+    p.add_argument("--nominal", action="store_true", help="no perturbation: the model as "
+                   "written (the seed then changes nothing)")
+    p.add_argument("--no-switches", dest="switches", action="store_false",
+                   help="ignore the network's switches: the start behaviour throughout")
     p.add_argument("--out", metavar="DIR", help="a fresh directory (by default "
                    "runs/<time>-<behaviour>-<scene>-seed<K>)")
     p.add_argument("--video", metavar="OUT.mp4", help="also render a video (offscreen)")
@@ -445,7 +458,7 @@ def cmd_run(args) -> int:
     from .run import run, summary
     request = RunRequest(file=args.file, behaviour=args.behaviour, scene=args.scene,
                          slope_deg=args.slope_deg, duration_s=args.duration, seed=args.seed,
-                         out=args.out, video=args.video, viewer=args.viewer,
+                         nominal=args.nominal, switches=args.switches, out=args.out, video=args.video, viewer=args.viewer,
                          params=dict(args.params), overlay=args.overlay)
     bar = _Bar(request.duration_s, "s simulated", "run")
     try:
@@ -467,8 +480,9 @@ def add_tune(p):
     p.add_argument("--seeds", type=_seed_list, default=TUNE.seeds, metavar="K,K,...",
                    help="seeds scored per candidate")
     p.add_argument("--params", metavar="NAME,...", help="a subset of the tunable parameters")
-    p.add_argument("--objective", choices=("distance", "ball"), default=None,
-                   help="default: ball for ball scenes, distance otherwise")
+    p.add_argument("--objective", default=None, metavar="OBJ",
+                   help="distance, ball, an objective the network declares, or an expression "
+                   "of run metrics (default: ball for ball scenes, distance otherwise)")
     p.add_argument("--aggregate", choices=("min", "mean"), default=TUNE.aggregate)
     p.add_argument("--generations", type=_whole(1, 100_000), default=TUNE.generations,
                    metavar="G", help="generations in all (--resume continues up to G)")
@@ -476,6 +490,8 @@ def add_tune(p):
                    help="candidates per generation")
     p.add_argument("--sigma", type=_number(0, 1, open_low=True), default=TUNE.sigma,
                    help="initial step, in units of each parameter's range")
+    p.add_argument("--also-slope-deg", type=_slope_list, default=(), metavar="D,D,...",
+                   help="more ramp angles, each scored on every seed like --slope-deg")
     p.add_argument("--workers", type=_whole(1, 256), default=TUNE.workers, metavar="N",
                    help="worker processes")
     p.add_argument("--out", required=True, metavar="DIR")
@@ -490,8 +506,8 @@ def cmd_tune(args) -> int:
     seeds = args.seeds
     request = TuneRequest(
         network=str(args.file), behaviour=args.behaviour, out=args.out, scene=args.scene,
-        slope_deg=args.slope_deg, duration_s=args.duration, seeds=seeds,
-        params=tuple(n.strip() for n in args.params.split(",")) if args.params else None,
+        slope_deg=args.slope_deg, also_slopes=args.also_slope_deg, duration_s=args.duration,
+        seeds=seeds, params=tuple(n.strip() for n in args.params.split(",")) if args.params else None,
         objective=args.objective, aggregate=args.aggregate, generations=args.generations,
         popsize=args.popsize, sigma=args.sigma, workers=args.workers, resume=args.resume,
         force=args.force)

@@ -69,6 +69,10 @@ class NetworkError(ValueError):
         self.dropped = dropped
         super().__init__("\n".join(format_diagnostic(d) for d in self.diagnostics[:MAX_SHOWN]))
 
+    def __reduce__(self):
+        # rebuilt from its records, so it crosses process boundaries (pools, Dask) intact
+        return (type(self), (self.diagnostics, self.dropped))
+
 
 NetspecError = NetworkError  # the name the stages use; `NetworkError` is the public one
 

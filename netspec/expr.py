@@ -1,6 +1,7 @@
 """Arithmetic expressions in numeric fields: parsed safely into a tiny IR, never `eval`-ed.
 
-Grammar: numbers, parameter names, `+ - * / **`, unary `+ -`, parentheses, and the functions in
+Grammar: numbers, names (parameters; dotted names like `duty_factor.FL` for nested metrics),
+`+ - * / **`, unary `+ -`, parentheses, and the functions in
 `FUNCTIONS` (`rad(x)` turns degrees into radians, `deg(x)` radians into degrees); the constant
 `pi`. Text is parsed with `ast.parse(mode="eval")` (which only parses) and every node is checked
 against that whitelist; anything else is an `ExprError` with the column of the offending part.
@@ -82,6 +83,13 @@ def _lower(node: ast.AST, lead: int) -> IR:
         if node.id in CONSTANTS:
             return ("num", CONSTANTS[node.id])
         return ("param", node.id)
+    if isinstance(node, ast.Attribute):  # a dotted name (a nested metric: duty_factor.FL)
+        parts, inner = [node.attr], node.value
+        while isinstance(inner, ast.Attribute):
+            parts.append(inner.attr)
+            inner = inner.value
+        if isinstance(inner, ast.Name) and inner.id not in CONSTANTS:
+            return ("param", ".".join([inner.id, *reversed(parts)]))
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
         inner = _lower(node.operand, lead)
         return ("neg", inner) if isinstance(node.op, ast.USub) else inner

@@ -142,6 +142,16 @@ class TunableParameter:
 
 
 @dataclass(frozen=True)
+class Objective:
+    """A declared score for `netspec tune`: an expression of run metric names."""
+
+    name: str
+    expr: tuple  # expression IR (netspec.expr) over metric names
+    text: str
+    span: SourceSpan | None
+
+
+@dataclass(frozen=True)
 class ResolvedNetwork:
     name: str
     file: str
@@ -158,6 +168,7 @@ class ResolvedNetwork:
     robot: RobotMap | None = None
     switches: tuple[SwitchRule, ...] = ()
     tunable: tuple[TunableParameter, ...] = ()
+    objectives: tuple[Objective, ...] = ()
     used_parameters: frozenset[str] = frozenset()  # every parameter some value refers to
 
     def neuron(self, name: str) -> PrimitiveNeuron:

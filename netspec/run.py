@@ -40,6 +40,8 @@ class RunRequest:
     slope_deg: float = _TRIAL.slope_deg
     duration_s: float = _TRIAL.duration_s
     seed: int = _TRIAL.seed
+    nominal: bool = _TRIAL.nominal       # no perturbation draws
+    switches: bool = _TRIAL.switches     # False: the network's switches are ignored
     out: str | None = None               # None: runs/<time>-<behaviour>-<scene>-seed<K>
     video: str | None = None
     viewer: bool = False
@@ -76,7 +78,8 @@ def _checked(request: RunRequest):
     ctl = Controller.of(network)
     behaviour = request.behaviour or network.default_behaviour or ""
     cfg = RunConfig(behaviour=behaviour, scene=request.scene, slope_deg=request.slope_deg,
-                    duration_s=request.duration_s, seed=request.seed)
+                    duration_s=request.duration_s, seed=request.seed, nominal=request.nominal,
+                    switches=request.switches)
     check_config(ctl, cfg)
     if cfg.duration_s * network.rate_hz < 1:
         raise NetspecError([Diagnostic("bad-value", f"--duration {cfg.duration_s:g}: shorter "
@@ -147,7 +150,8 @@ def _run(request, network, ctl, cfg, fresh: FreshDir, progress) -> RunOutcome:
     wall = time.perf_counter() - started
     title = f"{network.name}: {cfg.behaviour}, scene {cfg.scene}" + (
         f" {result.metrics['slope_deg']:g} deg" if result.scene.ramp_foot_x is not None else "") \
-        + f", seed {cfg.seed}"
+        + (", nominal" if cfg.nominal else f", seed {cfg.seed}") \
+        + ("" if cfg.switches else ", no switches")
     write_json(partial / "metrics.json", result.metrics)
     write_series(partial / "timeseries.csv", result)
     from .views.plots import plot_run
@@ -158,7 +162,7 @@ def _run(request, network, ctl, cfg, fresh: FreshDir, progress) -> RunOutcome:
     write_json(partial / "manifest.json", manifest(
         network.path, command="run", behaviour=cfg.behaviour, scene=cfg.scene,
         slope_deg=result.metrics["slope_deg"], duration_s=cfg.duration_s, seed=cfg.seed,
-        parameters=network.parameters, overlay=request.overlay, mujoco=mujoco.__version__,
+        nominal=cfg.nominal, switches=cfg.switches, parameters=network.parameters, overlay=request.overlay, mujoco=mujoco.__version__,
         model_dir=ctl.robot.model_dir, wall_time_s=round(wall, 3),
         real_time_factor=round(cfg.duration_s / wall, 1), files=files + ["manifest.json"]))
     fresh.publish()

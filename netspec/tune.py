@@ -17,6 +17,11 @@ go to OUT/overlay.yaml for review; the network file is never edited. Use the ove
 Objectives (higher is better; a fall costs 1 per seed):
   distance   travel the behaviour's way, minus twice the lateral deviation (walking)
   ball       ball_uphill_m on a ramp, else ball_displacement_m (rolling)
+  NAME       an objective the network declares (`objectives: {NAME: expression}`)
+  EXPR       an expression of run metrics, e.g. "ball_uphill_m - fell"
+An expression is data, not code (`netspec.expr`): its names are the metrics of metrics.json,
+nested ones dotted (`leg_on_ball_fraction.HL`), booleans 0/1, checked against a short trial of the
+start values before the search; a metric that is null in a trial fails that candidate.
 Seeds are combined by `--aggregate` min (default: the worst seed must be good) or mean.
 """
 
@@ -37,7 +42,7 @@ from .artifacts import atomic_write
 from .diagnostics import Diagnostic, NetspecError, did_you_mean
 from .robot.trial import RunConfig
 
-OBJECTIVES = ("distance", "ball")
+OBJECTIVES = ("distance", "ball")  # built in; anything else is declared or an expression
 FAILED_SCORE = -10.0  # a candidate whose trial could not run (also an unstable simulation)
 
 
@@ -53,6 +58,7 @@ class TuneRequest:
     out: str
     scene: str = _TRIAL.scene
     slope_deg: float = _TRIAL.slope_deg
+    also_slopes: tuple[float, ...] = ()    # more ramp angles scored per candidate and seed
     duration_s: float = 60.0  # shorter than a run's: every candidate runs once per seed
     seeds: tuple[int, ...] = (0, 1)
     params: tuple[str, ...] | None = None   # None: every tunable parameter
@@ -79,9 +85,17 @@ class TuneJob:
     seeds: tuple[int, ...]
     objective: str
     aggregate: str
+    objective_expr: str | None = None  # the expression text, when not a built-in
+    also_slopes: tuple[float, ...] = ()
+    # the network file's text when the search started: every candidate is built from it, so
+    # editing the file during a search cannot change the search (a resume then is refused)
+    network_text: str = ""
 
 
-def score(metrics: dict, objective: str, direction: int) -> float:
+def score(metrics: dict, objective: str, direction: int, expression: str | None = None
+          ) -> float:
+    if expression is not None:
+        return _expression_score(metrics, expression)
     penalty = 1.0 if metrics["fell"] else 0.0
     if objective == "distance":
         value = direction * metrics["distance_x_m"] - 2 * metrics["lateral_deviation_max_m"]
@@ -89,6 +103,62 @@ def score(metrics: dict, objective: str, direction: int) -> float:
         on_ramp = metrics["ball_uphill_m"] is not None and metrics["slope_deg"] > 0
         value = metrics["ball_uphill_m"] if on_ramp else (metrics["ball_displacement_m"] or 0.0)
     return value - penalty
+
+
+def _expression_score(metrics: dict, expression: str) -> float:
+    from . import expr
+    from .robot.metrics import flat
+    ir = expr.parse(expression)
+    env = {k: (float(v) if v is not None else None) for k, v in flat(metrics).items()}
+    undefined = sorted(n for n in expr.free_params(ir) if env.get(n, 0.0) is None)
+    if undefined:
+        raise ValueError(f"objective: metric {undefined[0]!r} is null in this trial")
+    value = expr.evaluate(ir, env)
+    if not math.isfinite(value):
+        raise ValueError("objective: not a finite number")
+    return value
+
+
+def objective_expression(network, objective: str | None, scene: str) -> tuple[str, str | None]:
+    """(objective name, expression text or None for a built-in), checked; raises located
+    diagnostics for a bad expression."""
+    from . import expr
+    if objective is None:
+        return ("ball" if scene.startswith("ball") else "distance"), None
+    if objective in OBJECTIVES:
+        return objective, None
+    declared = {o.name: o for o in network.resolved.objectives}
+    if objective in declared:
+        return objective, declared[objective].text
+    if objective.isidentifier():
+        raise NetspecError([Diagnostic(
+            "unknown-objective", f"--objective {objective!r}: not built in ({', '.join(OBJECTIVES)})"
+            " and not declared in the network's objectives:", None,
+            hint=did_you_mean(objective, [*OBJECTIVES, *declared]))])
+    try:
+        expr.parse(objective)
+    except expr.ExprError as exc:
+        raise NetspecError([Diagnostic(exc.code, f"--objective: {exc.message} (column "
+                                       f"{exc.offset + 1})", None)]) from None
+    return objective, objective
+
+
+def check_expression_names(network, job: TuneJob) -> None:
+    """Every name of the objective is a metric of this kind of trial (a 1 s trial tells)."""
+    from . import expr
+    from .robot.metrics import flat
+    from .robot.trial import simulate_robot
+    if job.objective_expr is None:
+        return
+    probe = simulate_robot(network, RunConfig(behaviour=job.behaviour, scene=job.scene,
+                                              slope_deg=job.slope_deg, duration_s=1.0))
+    known = flat(probe.metrics)
+    span = next((o.span for o in network.resolved.objectives if o.name == job.objective), None)
+    bad = sorted(expr.free_params(expr.parse(job.objective_expr)) - set(known))
+    if bad:
+        raise NetspecError([Diagnostic(
+            "unknown-metric", f"objective {job.objective_expr!r}: {bad[0]!r} is not a metric "
+            f"of a {job.scene} trial", span, hint=did_you_mean(bad[0], known))])
 
 
 _WORKER: dict = {}
@@ -108,19 +178,19 @@ def _evaluate(u: list[float]) -> tuple[float, str | None]:
 
 
 def _score(u: list[float]) -> float:
-    from .pipeline import load
+    from .pipeline import loads
     from .robot.trial import SimulationError, simulate_robot
     job: TuneJob = _WORKER["job"]
     params = {n: _real(job, k, x) for k, (n, x) in enumerate(zip(job.names, u))}
-    loaded = load(job.network, params)
+    loaded = loads(job.network_text, job.network, params)
     direction = loaded.resolved.behaviour_direction.get(job.behaviour, 1)
     scores = []
-    for seed in job.seeds:
-        cfg = RunConfig(behaviour=job.behaviour, scene=job.scene, slope_deg=job.slope_deg,
+    for seed, slope in [(k, a) for a in (job.slope_deg, *job.also_slopes) for k in job.seeds]:
+        cfg = RunConfig(behaviour=job.behaviour, scene=job.scene, slope_deg=slope,
                         duration_s=job.duration_s, seed=seed)
         try:
             m = simulate_robot(loaded, cfg).metrics
-            scores.append(score(m, job.objective, direction))
+            scores.append(score(m, job.objective, direction, job.objective_expr))
         except SimulationError:
             scores.append(FAILED_SCORE)
     return float(min(scores) if job.aggregate == "min" else np.mean(scores))
@@ -142,19 +212,23 @@ def plan(loaded, names: list[str] | None) -> tuple[list[str], list[float], list[
 
 def tune(request: TuneRequest, log=print, progress=None) -> dict:
     """Check the request, run (or resume) the search, write the overlay; returns the best."""
-    from .pipeline import load
+    from .lang.source import read_bytes
+    from .pipeline import find, loads
     from .robot.trial import Controller, check_config
     extras.require("netspec tune", "cma", "mujoco")
-    network = load(request.network)
+    path = str(find(request.network))
+    text = read_bytes(path).decode("utf-8", errors="replace")  # loads() checks it as a file
+    network = loads(text, path)
     names, lo, hi = plan(network, list(request.params) if request.params else None)
     check_config(Controller.of(network), RunConfig(
         behaviour=request.behaviour, scene=request.scene, slope_deg=request.slope_deg,
         duration_s=request.duration_s))
-    objective = request.objective or ("ball" if request.scene.startswith("ball")
-                                      else "distance")
-    job = TuneJob(request.network, tuple(names), tuple(lo), tuple(hi), request.behaviour,
+    objective, expression = objective_expression(network, request.objective, request.scene)
+    job = TuneJob(path, tuple(names), tuple(lo), tuple(hi), request.behaviour,
                   request.scene, request.slope_deg, request.duration_s, tuple(request.seeds),
-                  objective, request.aggregate)
+                  objective, request.aggregate, expression, tuple(request.also_slopes),
+                  text)
+    check_expression_names(network, job)
     start = [network.parameters[n] for n in names]
     return run_tune(job, start, Path(request.out), request.generations, request.popsize,
                     request.sigma, request.workers, request.resume, log, progress,
@@ -212,8 +286,8 @@ def run_tune(job: TuneJob, start: list[float], out: Path, generations: int, pops
     """`progress(candidates_done)` is called after every scored candidate, if given."""
     import cma
 
-    from .pipeline import load
-    network_name = load(job.network).name
+    from .pipeline import loads
+    network_name = loads(job.network_text, job.network).name
     settings = _settings(job, start, popsize, sigma)
     done_gens = _open_search(out, settings, resume, force)
     out.mkdir(parents=True, exist_ok=True)
@@ -271,7 +345,8 @@ def _write_overlay(path: Path, job: TuneJob, values: dict, best: float, gens: in
         f"#   netspec run {job.network} --overlay {path}",
         f"# objective {job.objective} ({job.aggregate} over seeds {list(job.seeds)}) on "
         f"{job.behaviour}, scene {job.scene}"
-        + (f" {job.slope_deg:g} deg" if job.scene.endswith("slope") else "")
+        + (f" {', '.join(f'{a:g}' for a in (job.slope_deg, *job.also_slopes))} deg"
+           if job.scene.endswith("slope") else "")
         + f", {job.duration_s:g} s; best score {best:.4f} after {gens} generations",
         "netspec: 1",
         f"overlay_of: {network_name}",

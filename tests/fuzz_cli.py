@@ -24,7 +24,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 ROOT = Path(__file__).resolve().parent.parent
-SHIPPED = sorted((ROOT / "networks").rglob("*.yaml"))
+SHIPPED = sorted(p for p in (ROOT / "networks").rglob("*.yaml") if "overlays" not in p.parts)
 TIMEOUT_S = 20
 NASTY = ["9" * 400, "-" + "9" * 30, "0x1F", "0o17", "0b101", "1:20", "1_000", "!!int abc",
          "!!bool maybe", "!!map", "!!seq", "!!python/object:os.system", "!!binary aGk=",

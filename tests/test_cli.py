@@ -53,7 +53,9 @@ def test_simulate_behaviour_and_set(root, tmp_path, capsys):
     assert float(rows[1]["I2"]) == 1.0 and float(rows[1]["I1"]) == 0.0
     assert float(rows[1]["H3"]) == 0.5  # the set input alone: I2 was still 0 at step 0
     # plus I2's weight (-g_walk_BC_hind) one step on
-    assert float(rows[2]["H3"]) == pytest.approx(0.5 - 0.105)
+    from netspec.pipeline import load
+    g = load(root / "networks" / "dung_beetle.yaml").parameters["g_walk_BC_hind"]
+    assert float(rows[2]["H3"]) == pytest.approx(0.5 - g)
 
 
 def test_simulate_mistakes_are_diagnostics(root, tmp_path, capsys):

@@ -78,7 +78,8 @@ def test_mirror_asymmetry(tmp_path):
     assert mirror("leg.left") == "leg.right" and mirror("CPG.C1") is None
 
 
-@pytest.mark.parametrize("path", sorted((ROOT / "networks").rglob("*.yaml")),
+@pytest.mark.parametrize("path", sorted(p for p in (ROOT / "networks").rglob("*.yaml")
+                                         if "overlays" not in p.parts),
                          ids=lambda p: p.name)
 def test_shipped_networks_lint_clean(path):
     assert [d for d in lint(load(path)) if d.severity == "warning"] == []

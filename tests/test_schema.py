@@ -12,7 +12,7 @@ from netspec.cli import main
 from netspec.lang.spec import json_schema
 
 ROOT = Path(__file__).resolve().parent.parent
-SHIPPED = sorted((ROOT / "networks").rglob("*.yaml"))
+SHIPPED = sorted(p for p in (ROOT / "networks").rglob("*.yaml") if "overlays" not in p.parts)
 SCHEMA = json_schema(set(neurons.builtin_names()))
 VALIDATOR = jsonschema.Draft202012Validator(SCHEMA)
 

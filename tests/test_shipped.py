@@ -11,7 +11,7 @@ from netspec.pipeline import load
 from netspec.views.info import summary
 
 ROOT = Path(__file__).resolve().parent.parent
-SHIPPED = sorted((ROOT / "networks").rglob("*.yaml"))
+SHIPPED = sorted(p for p in (ROOT / "networks").rglob("*.yaml") if "overlays" not in p.parts)
 
 
 def test_there_are_generic_networks_besides_the_beetle():
@@ -35,6 +35,20 @@ def test_shipped_file_checks_and_steps(path, capsys):
             if "clip_lo" in neuron.params:
                 lo, hi = neuron.params["clip_lo"].value, neuron.params["clip_hi"].value
             assert col.min() >= lo and col.max() <= hi
+
+
+OVERLAYS = sorted((ROOT / "networks" / "overlays").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", OVERLAYS, ids=lambda p: p.name)
+def test_shipped_overlays_load_name_real_parameters_and_run(path, tmp_path):
+    from netspec.pipeline import load_overlay
+    base = load(ROOT / "networks" / "dung_beetle.yaml")
+    values = load_overlay(str(path), base.name)
+    assert values and set(values) <= set(base.parameters)
+    assert main(["run", str(ROOT / "networks" / "dung_beetle.yaml"), "--overlay", str(path),
+                 "--behaviour", "ball_rolling_flat", "--scene", "ball_flat", "--duration",
+                 "1", "--out", str(tmp_path / "r")]) == 0
 
 
 def test_dung_beetle_has_the_fig2_structure():

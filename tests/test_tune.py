@@ -36,13 +36,14 @@ def tune_args(net, out, *more):
 
 def test_tune_writes_an_overlay_and_resumes(tmp_path, capsys):
     out = tmp_path / "tune"
+    before = NET.read_text()
     common = ["tune", str(NET), "--behaviour", "forward_walking", "--duration", "2",
               "--seeds", "0", "--params", "g_walk_BC_front", "--popsize", "2", "--workers", "1",
               "--out", str(out)]
     assert main(common + ["--generations", "1"]) == 0
     overlay = (out / "overlay.yaml").read_text()
     assert "overlay_of: dung_beetle" in overlay and "g_walk_BC_front:" in overlay
-    assert NET.read_text().count("g_walk_BC_front: 1.0") == 1  # the network is not edited
+    assert NET.read_text() == before  # the network is not edited
     assert main(common + ["--generations", "2", "--resume"]) == 0  # up to 2 in all
     rows = (out / "history.csv").read_text().splitlines()
     assert len(rows) == 1 + 2 * 2
@@ -52,6 +53,7 @@ def test_tune_writes_an_overlay_and_resumes(tmp_path, capsys):
     assert main(["run", str(NET), "--overlay", str(out / "overlay.yaml"), "--duration", "1",
                  "--out", str(run_dir)]) == 0
     used = json.loads((run_dir / "manifest.json").read_text())["parameters"]["g_walk_BC_front"]
+    overlay = (out / "overlay.yaml").read_text()  # the resumed search's best
     value = float(overlay.split("g_walk_BC_front:")[1].split()[0])
     assert used == pytest.approx(value)
     other = ROOT / "networks" / "so2_oscillator.yaml"
@@ -108,3 +110,30 @@ def test_kill_then_resume_equals_an_uninterrupted_search(tmp_path):
     assert a == b
     assert (whole / "overlay.yaml").read_text().replace(str(whole), "") == \
         (killed / "overlay.yaml").read_text().replace(str(killed), "")
+
+
+def test_the_search_scores_the_network_as_it_was_when_it_started(tmp_path, capsys):
+    """Candidates are built from the file's text at the start: an edit during a search cannot
+    reach it, and resuming after an edit is refused."""
+    net = quadruped(tmp_path)
+    out = tmp_path / "t"
+    assert main(tune_args(net, out, "--generations", "1")) == 0
+    saved = json.loads((out / "search.json").read_text())["settings"]["job"]
+    assert saved["network_text"] == net.read_text()
+    net.write_text(net.read_text().replace("tunable:", "# edited\ntunable:"))
+    capsys.readouterr()
+    assert main(tune_args(net, out, "--generations", "2", "--resume")) != 0
+    assert "resume-mismatch" in capsys.readouterr().err
+
+
+def test_objectives_as_metric_expressions_score_the_trials(tmp_path):
+    """--objective EXPR: the score is the expression of the run's metrics (here exactly the
+    built-in `distance` objective written out), so both searches record the same scores."""
+    net = quadruped(tmp_path)
+    a, b = tmp_path / "a", tmp_path / "b"
+    assert main(tune_args(net, a, "--generations", "1", "--objective", "distance")) == 0
+    assert main(tune_args(net, b, "--generations", "1", "--objective",
+                          "distance_x_m - 2 * lateral_deviation_max_m - fell")) == 0
+    sa = json.loads((a / "search.json").read_text())["generations"][0]["scores"]
+    sb = json.loads((b / "search.json").read_text())["generations"][0]["scores"]
+    assert sa == pytest.approx(sb) and len(set(sa)) == 2

@@ -8,7 +8,10 @@ nothing is written. From those records (summarised again here, not read from sum
                                                per-cell table of the experiment's `report`)
   docs/images/experiments/NAME.png             its figure
   docs/experiments.md                          the block between `<!-- experiment NAME -->` and
-                                               `<!-- /experiment NAME -->`, replaced by the report
+                                               `<!-- /experiment NAME -->`, replaced by the report,
+                                               and the block `<!-- fig7 comparison -->`: the
+                                               paper's Fig. 7 beside the paper pattern, the fork
+                                               and the level-mode ablation, per slope
 Usage: python tools/experiments_page.py [--results out/experiments]
 """
 
@@ -54,6 +57,50 @@ def complete(path: Path, results: Path):
     return experiment, summarize(experiment, records), None
 
 
+# the paper's Fig. 7 (controller.md 3): 10 trials of 180 s per slope
+PAPER_FIG7 = {0: "100 %", 5: "100 %", 10: "100 %", 15: "100 %", 20: "falling", 25: "10 %",
+              30: "-"}
+SLOPE_MODE_MARGIN = 1.2  # the slope mode must beat the level mode by this in mean uphill
+
+
+def _by_slope(summary: dict) -> dict[float, dict]:
+    return {c["slope_deg"]: c for c in summary["cells"]}
+
+
+def _cell_text(cell: dict | None) -> str:
+    if cell is None:
+        return "-"
+    up = cell["metrics"].get("ball_uphill_m")
+    travel = cell["metrics"].get("ball_displacement_m")
+    if cell["slope_deg"] == 0:
+        return f"{cell['success']:.0%}, {travel['mean']:.2f} m" if travel else \
+            f"{cell['success']:.0%}"
+    return f"{cell['success']:.0%}, {up['mean']:.2f} m up" if up else f"{cell['success']:.0%}"
+
+
+def fig7_comparison(summaries: dict[str, dict]) -> str:
+    """Markdown: per slope, the paper, the paper pattern, the fork, the level mode only, and
+    whether the slope mode beats the level mode (success rate, or mean uphill x 1.2)."""
+    paper, fork, level = (_by_slope(summaries[n]) for n in
+                          ("fig7_rolling", "fig7_fork", "fig7_level_mode"))
+    rows = ["| slope | paper (Fig. 7) | paper pattern: success, mean ball travel / climb | "
+            "fork overlay | level mode only (no switch) | slope mode beats level mode |",
+            "|---|---|---|---|---|---|"]
+    for slope in sorted(paper):
+        p, lv = paper[slope], level.get(slope)
+        verdict = "-"
+        if lv is not None:
+            up_p = p["metrics"].get("ball_uphill_m", {}).get("mean", 0.0)
+            up_l = lv["metrics"].get("ball_uphill_m", {}).get("mean", 0.0)
+            ratio = up_p / up_l if up_l > 0 else float("inf")
+            better = p["success"] > lv["success"] or ratio >= SLOPE_MODE_MARGIN
+            verdict = (f"{'yes' if better else 'NO'}: success {p['success']:.0%} vs "
+                       f"{lv['success']:.0%}, uphill x{ratio:.2f}")
+        rows.append(f"| {slope:g} deg | {PAPER_FIG7.get(int(slope), '-')} | {_cell_text(p)} | "
+                    f"{_cell_text(fork.get(slope))} | {_cell_text(lv)} | {verdict} |")
+    return "\n".join(rows) + "\n"
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--results", default=str(ROOT / "out" / "experiments"))
@@ -83,6 +130,11 @@ def main() -> int:
         print(f"{name}: {summary['trials']} trials, "
               f"{'all expectations met' if summary['passed'] else 'EXPECTATIONS FAILED'}"
               + ("" if n else " (no block in docs/experiments.md)"))
+    summaries = {experiment.name: summary for experiment, summary, _ in found}
+    if {"fig7_rolling", "fig7_fork", "fig7_level_mode"} <= set(summaries):
+        block = re.compile(r"(<!-- fig7 comparison -->\n).*?(<!-- /fig7 comparison -->)", re.S)
+        table = fig7_comparison(summaries)
+        page = block.sub(lambda m: m.group(1) + table + m.group(2), page)
     atomic_write(PAGE, lambda fh: fh.write(page))
     return 0
 

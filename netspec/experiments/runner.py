@@ -94,9 +94,9 @@ def _simulate(network, trial: Trial, simulate: Simulate) -> dict:
 
 
 def trial_task(job: tuple) -> dict:
-    """One trial in a worker: (network, overlays, duration, simulate, trial fields, identity)
-    -> its record."""
-    network_file, overlays, duration, simulate, trial_fields, ident = job
+    """One trial in a worker: (network, overlays, run options {duration_s, switches,
+    nominal}, simulate, trial fields, identity) -> its record."""
+    network_file, overlays, options, simulate, trial_fields, ident = job
     trial = Trial.of(trial_fields)
     started = time.perf_counter()
     record = {"trial": trial_fields, "key": trial.key, "identity": ident}
@@ -108,7 +108,7 @@ def trial_task(job: tuple) -> dict:
             from ..robot.trial import RunConfig, simulate_robot
             result = simulate_robot(network, RunConfig(
                 behaviour=trial.behaviour, scene=trial.scene, slope_deg=trial.slope_deg,
-                duration_s=duration, seed=trial.seed))
+                seed=trial.seed, **options))
             record["metrics"] = strict(result.metrics)
         record["error"] = None
     except Exception as exc:  # a failed trial is a result, not a crash of the battery
@@ -220,8 +220,11 @@ def run_experiment(experiment: Experiment, out, workers: int | None = None,
     done = {r["key"] for r in records if r.get("identity") == ident}
     todo = [t for t in experiment.trials if t.key not in done]
     simulate = experiment.spec.simulate  # frozen, pickled to the workers as it is
-    jobs = [(experiment.network, experiment.overlays, experiment.spec.duration_s, simulate,
-             asdict(t), ident) for t in todo]
+    spec = experiment.spec
+    options = {"duration_s": spec.duration_s, "switches": spec.switches,
+               "nominal": spec.nominal}
+    jobs = [(experiment.network, experiment.overlays, options, simulate, asdict(t), ident)
+            for t in todo]
     finished = len(experiment.trials) - len(todo)
     if progress is not None:
         progress(finished, len(experiment.trials))

@@ -42,7 +42,8 @@ class Grid(_Model):
     scene: list[Literal["flat", "slope", "ball_flat", "ball_slope"]] = Field(
         ["flat"], min_length=1, description="scenes (docs/running.md)")
     slope_deg: list[float] = Field([0.0], min_length=1, description="ramp angles, 0-30")
-    seed: list[int] = Field([0], min_length=1, description="seeds (0 = nominal)")
+    seed: list[int] = Field([0], min_length=1, description=(
+        "seeds: each draws the start, the physics and sensor noise (docs/running.md)"))
     parameters: dict[str, list[float]] = Field(default_factory=dict, description=(
         "network parameters to sweep: NAME: [values] (each value a grid dimension)"))
 
@@ -134,6 +135,10 @@ class ExperimentSpec(_Model):
                                      "each trial (MuJoCo)")
     simulate: Simulate | None = Field(None, description="instead of duration_s: network-only "
                                       "trials, measured on their traces")
+    switches: bool = Field(True, description="false: the network's switches are ignored (the "
+                           "start behaviour throughout; netspec run --no-switches)")
+    nominal: bool = Field(False, description="true: no seeded perturbation (netspec run "
+                          "--nominal); seeds then change nothing")
     grid: Grid
     expect: list[Expectation] = Field(default_factory=list)
     report: list[str] = Field(default_factory=list, max_length=12, description=(

@@ -14,19 +14,14 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 
+from ..robot.metrics import flat
 from .spec import Expectation, Experiment, Trial
 
 
-def flatten(metrics: dict, prefix: str = "") -> dict[str, float | bool]:
-    out: dict = {}
-    for key, value in metrics.items():
-        name = f"{prefix}{key}"
-        if isinstance(value, dict):
-            out.update(flatten(value, name + "."))
-        elif isinstance(value, bool) or (isinstance(value, (int, float)) and
-                                         math.isfinite(value)):
-            out[name] = value
-    return out
+def flatten(metrics: dict) -> dict[str, float | bool]:
+    """The defined numbers of a record's metrics, dotted names (`robot.metrics.flat`)."""
+    return {k: v for k, v in flat(metrics).items()
+            if isinstance(v, bool) or (v is not None and math.isfinite(v))}
 
 
 def _cell_label(cell: tuple) -> str:

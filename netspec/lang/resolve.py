@@ -427,7 +427,7 @@ def resolve(spec: NetworkSpec | ModuleSpec, node: Node, file: str) -> ResolvedNe
     top = r.expand(spec, node, file, "", "", spec.module if is_module else None, scope,
                    (str(Path(file).resolve()),))
     behaviours, docs, directions = {}, {}, {}
-    robot, switches, tunable = None, (), ()
+    robot, switches, tunable, objectives = None, (), (), ()
     if isinstance(spec, ModuleSpec):
         mdef = ModuleDef(spec.module, spec, node, file, file)
         r.ports(mdef, top, "inputs")
@@ -437,6 +437,7 @@ def resolve(spec: NetworkSpec | ModuleSpec, node: Node, file: str) -> ResolvedNe
         robot = sections.robot(spec, node, file, top, r, scope, diag)
         switches = sections.switches(spec, node, r, scope, diag)
         tunable = sections.tunable(spec, node, r, diag)
+        objectives = sections.objectives(spec, node)
     for n in r.neurons:
         for what, v in (("bias", n.bias), ("init", n.init)):
             if not math.isfinite(v.value):
@@ -448,4 +449,5 @@ def resolve(spec: NetworkSpec | ModuleSpec, node: Node, file: str) -> ResolvedNe
         neurons=tuple(r.neurons), synapses=tuple(r.synapses), instances=tuple(r.instances),
         behaviours=behaviours, behaviour_docs=docs, behaviour_direction=directions,
         default_behaviour=getattr(spec, "default_behaviour", None), is_module=is_module,
-        robot=robot, switches=switches, tunable=tunable, used_parameters=frozenset(r.used))
+        robot=robot, switches=switches, tunable=tunable, objectives=objectives,
+        used_parameters=frozenset(r.used))

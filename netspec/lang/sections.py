@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..diagnostics import Collector, did_you_mean
-from ..ir import MotorMap, RobotMap, SignalMap, SwitchRule, TunableParameter
+from ..ir import MotorMap, Objective, RobotMap, SignalMap, SwitchRule, TunableParameter
 from .source import Node
 from .spec import NetworkSpec
 
@@ -107,6 +107,13 @@ def switches(spec: NetworkSpec, node: Node, r, scope_ir, diag: Collector
             out.append(SwitchRule(sw.from_, sw.to, sw.signal, limits.get("above"),
                                   limits.get("below"), sw.for_steps, node.at(path)[0]))
     return tuple(out)
+
+
+def objectives(spec: NetworkSpec, node: Node) -> tuple[Objective, ...]:
+    """`objectives:` -> named scores for `netspec tune`; their metric names are checked when a
+    search starts (the metrics a trial has depend on the robot model)."""
+    return tuple(Objective(name, e.ir, str(e), node.at(("objectives", name))[0])
+                 for name, e in spec.objectives.items())
 
 
 def tunable(spec: NetworkSpec, node: Node, r, diag: Collector) -> tuple[TunableParameter, ...]:

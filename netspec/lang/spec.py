@@ -59,6 +59,13 @@ def _to_expr(value: Any) -> expr.Expr:
                               {"kind": type(value).__name__ if value is not None else "nothing"})
 
 
+def _to_objective(value: Any) -> expr.Expr:
+    if not isinstance(value, str):
+        raise PydanticCustomError("wrong-type", "an objective is an expression of run metrics "
+                                  "(a string), got {kind}", {"kind": type(value).__name__})
+    return _to_expr(value)
+
+
 def _to_optional_expr(value: Any) -> expr.Expr | None:
     return None if value is None else _to_expr(value)
 
@@ -318,6 +325,11 @@ class NetworkSpec(_Body):
         "sensor-driven behaviour switching rules"))
     tunable: dict[Ident, Tunable] = Field(default_factory=dict, description=(
         "PARAMETER: {min, max}: what netspec tune may change"))
+    objectives: dict[Ident, Annotated[Any, BeforeValidator(_to_objective), WithJsonSchema(
+        {"type": "string", "description": "an arithmetic expression of run metrics"})]] = Field(
+        default_factory=dict, description=(
+            "NAME: expression of run metrics (docs/running.md), a score for netspec tune "
+            "--objective NAME"))
 
 
 class ModuleSpec(_Body):

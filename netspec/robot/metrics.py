@@ -25,6 +25,20 @@ UPHILL_SUCCESS = 0.5     # on a ramp, the ball must end at least this far up it 
 WALK_SUCCESS = 0.05      # walking must travel at least this far the intended way (m)
 
 
+def flat(metrics: dict, prefix: str = "") -> dict[str, float | bool | None]:
+    """The numbers of a metrics dict by name, nested ones dotted (`leg_on_ball_fraction.HL`),
+    as objective expressions and experiment summaries name them; null stays None (undefined in
+    this trial); text and lists are left out."""
+    out: dict = {}
+    for key, value in metrics.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(flat(value, name + "."))
+        elif value is None or isinstance(value, (bool, int, float)):
+            out[name] = value
+    return out
+
+
 def euler(q) -> tuple[float, float, float]:
     """Roll, pitch (nose down positive), yaw in degrees from a unit quaternion (w, x, y, z)."""
     w, x, y, z = q

@@ -18,9 +18,11 @@ A trial, in order (the methods of `Trial`; times in simulated seconds):
   4. `loop`: `duration_s` of closed loop, the network's commands blended in from the pose over
      `blend_steps`; t = 0 of the metrics and time series is its start.
 
-Seeds (`seed` > 0; seed 0 is the nominal start): body yaw +-3 deg, every joint +-2 deg, the CPG
-phase (0..86 extra warm-up steps) and, in ball scenes, the ball's lateral offset +-1 cm.
-Everything else is deterministic: the same seed gives bit-identical results.
+Seeds: every seed draws, reproducibly, a start (body yaw, joint angles, CPG phase, ball
+offset), the physics (ground and ball friction, ball mass, servo gains) and sensor noise
+(`perturb.py` lists them); `nominal=True` draws nothing, so the seed then changes nothing.
+metrics["perturbation"] records every drawn value. The same seed gives bit-identical results.
+`switches=False` ignores the network's switching rules (the start behaviour throughout).
 """
 
 from __future__ import annotations
@@ -38,6 +40,7 @@ from ..extras import require
 from ..ir import RobotMap, SwitchRule
 from .binding import bind, signal_value
 from .metrics import measure
+from .perturb import apply_physics, draw
 from .record import Recorder
 from .scenes import BALL_RADIUS, MAX_SLOPE_DEG, SCENES, build_scene, legs, root_joint
 from .switching import SignalFilter, Switcher
@@ -76,6 +79,8 @@ class RunConfig:
     slope_deg: float = 15.0
     duration_s: float = 120.0
     seed: int = 0
+    nominal: bool = False   # no perturbation: the seed changes nothing
+    switches: bool = True   # False: the network's switching rules are ignored
     warmup_steps: int = 200
     settle_s: float = 1.0
     blend_steps: int = 15
@@ -147,9 +152,13 @@ class Trial:
         self.model, self.scene = build_scene(robot.model_dir, cfg.scene, cfg.slope_deg,
                                              self.direction)
         self.binding = bind(robot, self.net, self.model, robot.model_dir + "/scene.xml")
+        root_j = root_joint(self.model)
+        self.root = int(self.model.jnt_qposadr[root_j])
+        self.root_body = int(self.model.jnt_bodyid[root_j])
+        self.perturbation = draw(cfg.seed, cfg.nominal, len(self.binding.joint_names),
+                                 self.model.nu)
+        apply_physics(self.model, self.perturbation, self.root_body)
         self.data = mujoco.MjData(self.model)
-        self.rng = np.random.default_rng(cfg.seed)
-        self.perturb = cfg.seed > 0
         self.inputs = dict(self.net.behaviours[cfg.behaviour])
         self.legs = legs(self.model)
         self.yaw0 = 0.0
@@ -157,15 +166,12 @@ class Trial:
 
     # 1. the pose -----------------------------------------------------------------------------
     def place(self) -> None:
-        model, data, rng = self.model, self.data, self.rng
+        model, data, p, root = self.model, self.data, self.perturbation, self.root
         self.neutral_cmd = self.binding.ctrl(posture(self.net, self.inputs))
-        root_j = root_joint(model)
-        root = int(model.jnt_qposadr[root_j])
-        self.root, self.root_body = root, int(model.jnt_bodyid[root_j])
-        self.yaw0 = math.radians(rng.uniform(-3, 3)) if self.perturb else 0.0
+        self.yaw0 = math.radians(p.yaw_deg)
         data.qpos[root:root + 3] = [0, 0, 0.2]
         data.qpos[root + 3:root + 7] = _yaw_quat(self.yaw0)
-        noise = np.radians(rng.uniform(-2, 2, len(self.neutral_cmd))) if self.perturb else 0.0
+        noise = np.radians(np.array(p.joint_offsets_deg))
         data.qpos[self.binding.qpos_adr] = self.neutral_cmd + noise
         self.mj.mj_kinematics(model, data)
         feet = [model.geom(f"{leg}_foot").id for leg in self.legs]
@@ -173,7 +179,7 @@ class Trial:
         data.qpos[root + 2] -= lowest - 0.0005
         if self.scene.has_ball:
             self.ball_q = model.joint("ball").qposadr[0]
-            self._place_ball(rng.uniform(-0.01, 0.01) if self.perturb else 0.0)
+            self._place_ball(p.ball_lateral_m)
         data.ctrl[:] = self.neutral_cmd
         self.mj.mj_forward(model, data)
 
@@ -208,8 +214,7 @@ class Trial:
     # 3. the network alone ----------------------------------------------------------------------
     def warm_up(self) -> None:
         self.engine = Engine(self.net, inputs=self.inputs)
-        extra = int(self.rng.integers(0, 87)) if self.perturb else 0
-        self.engine.advance(self.cfg.warmup_steps + extra)
+        self.engine.advance(self.cfg.warmup_steps + self.perturbation.cpg_extra_steps)
 
     # 4. the closed loop --------------------------------------------------------------------------
     def recorder(self) -> Recorder:
@@ -243,7 +248,10 @@ class Trial:
         signal_names = [s.name for s in binding.signals]
         behaviours = list(net.behaviours)
         signals = SignalFilter([s.lowpass for s in binding.signals])
-        switcher = Switcher(self.ctl.switches, signal_names, cfg.behaviour)
+        switcher = Switcher(self.ctl.switches if cfg.switches else (), signal_names,
+                            cfg.behaviour)
+        noise_sd = self.perturbation.signal_noise_sd
+        noise = self.perturbation.sensor_noise()
         fed_from = [signal_names.index(sig) for sig in binding.input_signals]
         inputs = self.inputs
         switches: list[dict] = []
@@ -267,12 +275,19 @@ class Trial:
         mj.mj_getState(model, data, start_state, mj.mjtState.mjSTATE_FULLPHYSICS)
         loop_started = time.perf_counter()
         for k in range(ticks):
-            filtered = signals.update([signal_value(slot, sd) for slot in binding.signals])
+            raw = [signal_value(slot, sd) for slot in binding.signals]
+            if noise_sd:
+                raw = [x + noise_sd * float(noise.standard_normal()) for x in raw]
+            filtered = signals.update(raw)
             before = switcher.current
             target = switcher.update(filtered)
             if target is not None:
+                rule = next(r for r in self.ctl.switches
+                            if r.source == before and r.target == target)
                 switches.append({"time_s": round(data.time - t_sim0, 6), "from": before,
-                                 "to": target})
+                                 "to": target, "signal": rule.signal,
+                                 "threshold": rule.above if rule.above is not None
+                                 else rule.below})
                 inputs = dict(net.behaviours[target])
                 engine.set_inputs(inputs)
             if binding.input_neurons:
@@ -317,6 +332,9 @@ class Trial:
                           scene_name=cfg.scene, seed=cfg.seed, direction=self.direction,
                           yaw0=self.yaw0, rate=rate, legs=self.legs)
         metrics["motor_outputs_outside_range"] = {"ticks": outside, "max_abs": outside_max}
+        metrics["switches_enabled"] = cfg.switches
+        metrics["perturbation"] = self.perturbation.record(
+            binding.joint_names, [model.actuator(a).name for a in range(model.nu)])
         substeps = tuple(substep_edges[k + 1] - substep_edges[k] for k in range(ticks))
         return RunResult(metrics, rec.columns, rec.series, switches, binding.joint_names,
                          self.scene, loop_wall, start_state, substeps)

@@ -82,6 +82,8 @@ def plot_run(out_dir: Path, result, title: str) -> list[str]:
                _joints(out_dir / "joints.png", s, col, result, title)]
     if result.scene.has_ball:
         written.append(_inclination(out_dir / "inclination.png", s, col, result, title))
+    if result.switches:
+        written.append(_switch(out_dir / "switch.png", s, col, result, title))
     return [p.name for p in written]
 
 
@@ -114,42 +116,99 @@ def _trajectory(path, s, col, result, title):
     return _save(fig, path)
 
 
-def _joints(path, s, col, result, title):
-    plt = _plt()
-    LEGS = [c[len("ground_"):] for c in col if c.startswith("ground_")]
-    # joints named <leg>_<kind> (FL_BC ...): one panel per kind, one line per leg
+def _legs(col) -> list[str]:
+    return [c[len("ground_"):] for c in col if c.startswith("ground_")]
+
+
+def _joint_kinds(col) -> dict[str, list[tuple[str, str]]]:
+    """Joints named <leg>_<kind> (FL_BC ...): kind -> [(leg, column)], one panel per kind."""
+    legs = _legs(col)
     kinds: dict[str, list[tuple[str, str]]] = {}
     for c in col:
         if c.startswith("angle_"):
             joint = c[len("angle_"):]
-            leg = next((lg for lg in LEGS if joint.startswith(lg + "_")), "")
+            leg = next((lg for lg in legs if joint.startswith(lg + "_")), "")
             kinds.setdefault(joint[len(leg) + 1:] if leg else joint, []).append((leg or joint, c))
+    return kinds
+
+
+def _joint_panel(ax, t, s, col, window, members, kind) -> None:
+    for leg, name in members:
+        ax.plot(t[window], np.degrees(s[window, col[name]]), lw=1.2, label=leg)
+    ax.set_ylabel(f"{kind} (deg)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=6, loc="upper right")
+
+
+def _gait_panel(ax, t, s, col, window) -> None:
+    legs = _legs(col)
+    for row, leg in enumerate(legs):
+        ground = s[window, col[f"ground_{leg}"]] > 0
+        _bars(ax, t[window], ground, row, "#555555")
+        if f"ball_{leg}" in col:
+            on_ball = s[window, col[f"ball_{leg}"]] > 0
+            _bars(ax, t[window], on_ball, row, "#bf812d", height=0.35)
+    ax.set_yticks(range(len(legs)))
+    ax.set_yticklabels([f"{leg} ({LEG_NAMES[leg]})" if leg in LEG_NAMES else leg
+                        for leg in legs], fontsize=8)
+    ax.set_ylim(len(legs) - 0.5, -0.5)
+    ax.set_xlabel("time (s)")
+    ax.set_title("gait: grey = foot on the ground (stance)" +
+                 (", brown = leg on the ball" if "ball_FL" in col else ""), fontsize=9)
+
+
+def _joints(path, s, col, result, title):
+    plt = _plt()
+    kinds = _joint_kinds(col)
     t = s[:, col["t"]]
     start = t[-1] * 0.3
     window = (t >= start) & (t <= start + 20.0)
     fig, axes = plt.subplots(len(kinds) + 1, 1, figsize=(11, 2.3 * len(kinds) + 3), sharex=True,
                              gridspec_kw={"height_ratios": [1] * len(kinds) + [1.1]})
     for ax, (kind, members) in zip(axes[:-1], kinds.items()):
-        for leg, name in members:
-            ax.plot(t[window], np.degrees(s[window, col[name]]), lw=1.2, label=leg)
-        ax.set_ylabel(f"{kind} (deg)")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, ncol=6, loc="upper right")
-    gait = axes[-1]
-    for row, leg in enumerate(LEGS):
-        ground = s[window, col[f"ground_{leg}"]] > 0
-        _bars(gait, t[window], ground, row, "#555555")
-        if f"ball_{leg}" in col:
-            on_ball = s[window, col[f"ball_{leg}"]] > 0
-            _bars(gait, t[window], on_ball, row, "#bf812d", height=0.35)
-    gait.set_yticks(range(len(LEGS)))
-    gait.set_yticklabels([f"{leg} ({LEG_NAMES[leg]})" if leg in LEG_NAMES else leg
-                          for leg in LEGS], fontsize=8)
-    gait.set_ylim(len(LEGS) - 0.5, -0.5)
-    gait.set_xlabel("time (s)")
-    gait.set_title("gait: grey = foot on the ground (stance)" +
-                   (", brown = leg on the ball" if "ball_FL" in col else ""), fontsize=9)
+        _joint_panel(ax, t, s, col, window, members, kind)
+    _gait_panel(axes[-1], t, s, col, window)
     fig.suptitle(f"{title}: joint angles and gait", fontsize=11)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+SWITCH_WINDOW_S = 12.0  # the switch figure shows this long before and after the first switch
+
+
+def _switch(path, s, col, result, title):
+    """The paper's Fig. 10 in one figure: joint angles, the switching signal(s) and the gait,
+    in a window around the first behaviour switch."""
+    plt = _plt()
+    kinds = _joint_kinds(col)
+    t = s[:, col["t"]]
+    at = result.switches[0]["time_s"]
+    lo = max(0.0, min(at - SWITCH_WINDOW_S, t[-1] - 2 * SWITCH_WINDOW_S))
+    window = (t >= lo) & (t <= lo + 2 * SWITCH_WINDOW_S)
+    signals = [c for c in col if c.startswith("signal_")]
+    n = len(kinds) + 2
+    fig, axes = plt.subplots(n, 1, figsize=(11, 2.1 * n + 1.5), sharex=True,
+                             gridspec_kw={"height_ratios": [1] * (n - 1) + [1.1]})
+    for ax, (kind, members) in zip(axes, kinds.items()):
+        _joint_panel(ax, t, s, col, window, members, kind)
+    sig = axes[len(kinds)]
+    for name in signals:
+        sig.plot(t[window], s[window, col[name]], lw=1.6, label=f"{name[7:]} (low-passed)")
+    for value in sorted({sw["threshold"] for sw in result.switches if "threshold" in sw}):
+        sig.axhline(value, color="#d73027", ls=":", lw=1, label=f"threshold {value:g}")
+    sig.set_ylabel("signal (deg)")
+    sig.grid(alpha=0.3)
+    sig.legend(fontsize=7, loc="upper left")
+    _gait_panel(axes[-1], t, s, col, window)
+    for ax in axes:
+        for sw in result.switches:
+            if lo <= sw["time_s"] <= lo + 2 * SWITCH_WINDOW_S:
+                ax.axvline(sw["time_s"], color="#d73027", ls="--", lw=1.2)
+    first = result.switches[0]
+    axes[0].set_title(f"{_plain(first['from'])} -> {_plain(first['to'])} at "
+                      f"{first['time_s']:.1f} s (red dashes)", fontsize=9, color="#d73027")
+    fig.suptitle(f"{_plain(title)}: joint angles, inclination and gait across the switch",
+                 fontsize=11)
     fig.tight_layout()
     return _save(fig, path)
 
