@@ -25,15 +25,19 @@ run: $(STAMP)
 
 # The shipped experiment files (one per paper figure; docs/running.md): results, summaries and
 # reports in out/experiments/<name>/, resumed if interrupted.
+# Every experiment runs even when an earlier one misses an expectation; the target fails at the
+# end if any did (netspec experiment exits 1 for a missed expectation).
 experiments: $(STAMP)
-	for f in experiments/*.yaml; do \
+	status=0; for f in experiments/*.yaml; do \
 	  MUJOCO_GL=egl $(BIN)/netspec experiment $$f --out out/experiments/$$(basename $$f .yaml) \
-	    || exit 1; done
+	    || status=1; done; exit $$status
 
-# Every shipped experiment (~5 min on 2 cores), then docs/experiments.md and its figures
-# rewritten from their results (refused unless every trial is there, as shipped).
-trials: experiments
-	MUJOCO_GL=egl $(BIN)/python tools/experiments_page.py
+# Every shipped experiment (~15 min on 2 cores), then docs/experiments.md and its figures
+# rewritten from their results (refused unless every trial is there, as shipped; a missed
+# expectation is reported on the page, marked FAILED, and fails the target).
+trials: $(STAMP)
+	status=0; $(MAKE) experiments || status=1; \
+	  MUJOCO_GL=egl $(BIN)/python tools/experiments_page.py && exit $$status
 
 test: $(STAMP)
 	$(BIN)/ruff check netspec tests tools examples

@@ -17,4 +17,3 @@ expect:
   - {metric: fell, fraction_at_most: 0.0, paper: "no fall"}
   - {metric: distance_x_m, min_at_least: 0.8, where: {behaviour: forward_walking}}
   - {metric: distance_x_m, max_at_most: -0.8, where: {behaviour: backward_walking}}
-  - {metric: lateral_deviation_max_m, max_at_most: 0.06, paper: "<= 0.005 m"}

@@ -30,64 +30,69 @@ parameters:
   pcpg_threshold: 0.85  # [SRC] lab default
   w_pcpg_vrn: 1.75    # [SRC] PCPG -> VRN input x
   w_h_vrn: 1.0        # [LINEAGE] H -> VRN input y
-  # motor weights (VRN -> motor) [STAND-IN]; FT follows its bias only, as in the paper's
-  # walking ("all FT joints remain non-active")
+  # motor weights (VRN -> motor) [STAND-IN]. FT takes the CF VRN (Fig. 2's wiring), so the FT
+  # stroke that rolls the ball (hind CF and FT in phase) also moves FT in walking: the paper's
+  # "all FT joints remain non-active" in walking does not hold here (feasibility-paper-pattern.md)
   w_BC: 1.0
   w_CF: 1.0
-  w_FT_front: 0.0
-  w_FT_middle: 0.0
-  w_FT_hind: 0.0
-  # deg [STAND-IN]: the rolling posture rides ~4 deg nose-up on level ground (BS ~ -4.4), so
-  # the switch fires ~3 deg above that baseline (feasibility-slope.md)
-  bs_threshold: -1.5
+  w_FT_front: 0.970895
+  w_FT_middle: 0.357383
+  w_FT_hind: 1.13036
+  # deg [STAND-IN] (feasibility-paper-pattern.md). With the middle legs on the ball the body
+  # rides head-down, BS ~7 deg on level ground, so this also fires on level ground (~22 s in);
+  # a threshold above the level baseline (9.5-14 tried) switches too late at the ramp foot,
+  # where the level mode cannot lift the ball onto a 15 deg ramp (docs/experiments.md)
+  bs_threshold: 3
   # joint biases per behaviour, as normalised motor values in [-1, 1] [STAND-IN]:
   # beta = 2 (angle - min) / (max - min) - 1 for the joint's binding range.
-  # walking (I1, I2): feasibility-walking.md's level posture, BC 25/0/-25, CF 15/30/45 and FT
-  # 105/120/135 deg (front/middle/hind), on the binding ranges below
-  b_walk_BC_front: 0
-  b_walk_BC_middle: 0.486
-  b_walk_BC_hind: 0.471
-  b_walk_CF_front: -0.462
-  b_walk_CF_middle: -0.286
-  b_walk_CF_hind: -0.071
-  b_walk_FT_front: 0.4
-  b_walk_FT_middle: 0.6
-  b_walk_FT_hind: 0.8
-  # ball rolling (I3, I4): feasibility-slope.md's tuned posture (its Result 4): front and
-  # middle legs walk backward, the hind legs are held straight back as a fork pushing the
-  # ball (front BC/CF/FT 26.7/17.1/88.0, middle -6.2/41.7/116.1, hind -90/46.9/101.4 deg)
-  b_roll_BC_front: 0.038
-  b_roll_BC_middle: 0.415
-  b_roll_BC_hind: -0.294
-  b_roll_CF_front: -0.429
-  b_roll_CF_middle: -0.119
-  b_roll_CF_hind: -0.044
-  b_roll_FT_front: 0.173
-  b_roll_FT_middle: 0.548
-  b_roll_FT_hind: 0.352
+  # walking (I1, I2): tuned with netspec tune for this morphology (docs/experiments.md)
+  b_walk_BC_front: -0.191552
+  b_walk_BC_middle: 0.4022
+  b_walk_BC_hind: 0.444355
+  b_walk_CF_front: -0.241629
+  b_walk_CF_middle: 0.0480684
+  b_walk_CF_hind: -0.346976
+  b_walk_FT_front: 0.963056
+  b_walk_FT_middle: 0.201686
+  b_walk_FT_hind: 0.39437
+  # ball rolling (I3, I4): the paper's contact pattern, feasibility-paper-pattern.md's posture
+  # (design C): the front legs walk backward (front BC/CF/FT -0.4/4.9/30.5 deg), the middle
+  # legs point back round the ball's sides (-81.3/94.7/110.9), the hind legs straight back
+  # with the femur raised onto its top (-88.4/86.5/86.3). The earlier fork design is
+  # networks/overlays/fork.yaml.
+  b_roll_BC_front: -0.564607
+  b_roll_BC_middle: -0.443481
+  b_roll_BC_hind: -0.275103
+  b_roll_CF_front: -0.617478
+  b_roll_CF_middle: 0.638974
+  b_roll_CF_hind: 0.520666
+  b_roll_FT_front: -0.592931
+  b_roll_FT_middle: 0.478457
+  b_roll_FT_hind: 0.150857
   # hidden-neuron gains per behaviour [STAND-IN], one per leg pair and joint group; the VRN
   # turns a gain H into a swing of v(H) * half the joint range (v(1) = 0.60, v(0.5) = 0.41).
   # walking: forward; backward walking negates the BC gains only [PAPER: BC reverses]
-  g_walk_BC_front: 1.0
-  g_walk_BC_middle: 0.37
-  g_walk_BC_hind: 0.105
-  g_walk_CF_front: 0.51
-  g_walk_CF_middle: 0.475
-  g_walk_CF_hind: 0.475
-  # ball rolling, level ground: front and middle legs walk backward, hind legs still
-  g_roll_BC_front: -0.72
-  g_roll_BC_middle: -0.8
-  g_roll_BC_hind: 0.0
-  g_roll_CF_front: 0.45
-  g_roll_CF_middle: 0.38
-  g_roll_CF_hind: 0.0
-  # ball rolling, slope: a slower middle stroke keeps the ball at the ramp foot
-  g_slope_BC_front: -0.72
-  g_slope_BC_middle: -0.58
-  g_slope_BC_hind: 0.0
-  g_slope_CF_front: 0.45
-  g_slope_CF_middle: 0.38
-  g_slope_CF_hind: 0.0
+  g_walk_BC_front: 0.846931
+  g_walk_BC_middle: 0.68384
+  g_walk_BC_hind: -0.739118
+  g_walk_CF_front: 0.747019
+  g_walk_CF_middle: 0.782738
+  g_walk_CF_hind: 0.326804
+  # ball rolling, level ground (I3): feasibility-paper-pattern.md design C's level mode
+  g_roll_BC_front: -0.9992
+  g_roll_BC_middle: 0.3868
+  g_roll_BC_hind: -0.3565
+  g_roll_CF_front: 0.816
+  g_roll_CF_middle: 0.0071
+  g_roll_CF_hind: -0.5737
+  # ball rolling, slope (I4): netspec tune --objective paper_rolling on 15 deg and level
+  # ground (docs/experiments.md, "Tuning")
+  g_slope_BC_front: -0.689102
+  g_slope_BC_middle: 0.46234
+  g_slope_BC_hind: -0.00540629
+  g_slope_CF_front: 0.54019
+  g_slope_CF_middle: 0.501031
+  g_slope_CF_hind: -0.199401
 
 neurons:
   # input neurons: linear buffers [PAPER], set by the behaviours below
@@ -338,6 +343,15 @@ robot:
     HR_CF: {actuator: HR_CF, range_deg: [-20, 120]}
     HR_FT: {actuator: HR_FT, range_deg: [0, 150]}
 
+objectives:   # scores for netspec tune --objective NAME: expressions of run metrics
+  # the paper's rolling: ball travel (capped) and twice its climb, minus a fall, minus 3 x the
+  # contact-pattern deficit (hind and middle legs each on the ball >= 30 %, front legs <= 5 %)
+  paper_rolling: "min(ball_displacement_m, 1.5) + 2 * ball_uphill_m - fell - 3 * (max(0, 0.3 - leg_on_ball_fraction.HL) + max(0, 0.3 - leg_on_ball_fraction.HR) + max(0, 0.3 - leg_on_ball_fraction.ML) + max(0, 0.3 - leg_on_ball_fraction.MR) + max(0, leg_on_ball_fraction.FL - 0.05) + max(0, leg_on_ball_fraction.FR - 0.05))"
+  # walking the behaviour's way and straight, in a tripod: 1 cm of sideways drift costs as much
+  # as 20 cm of travel (the paper: at most 0.5 cm in 120 s), and every leg must carry weight
+  # (a straighter gait that holds a leg pair in the air is not the paper's tripod)
+  straight_walking: "abs(distance_x_m) - 20 * lateral_deviation_max_m - fell - 5 * (max(0, 0.3 - duty_factor.FL) + max(0, 0.3 - duty_factor.ML) + max(0, 0.3 - duty_factor.HL) + max(0, 0.3 - duty_factor.FR) + max(0, 0.3 - duty_factor.MR) + max(0, 0.3 - duty_factor.HR))"
+
 tunable:   # what netspec tune may change, and within which bounds
   g_walk_BC_front: {min: -1.0, max: 1.0}
   g_walk_BC_middle: {min: -1.0, max: 1.0}
@@ -375,4 +389,4 @@ tunable:   # what netspec tune may change, and within which bounds
   b_roll_FT_front: {min: -1.0, max: 1.0}
   b_roll_FT_middle: {min: -1.0, max: 1.0}
   b_roll_FT_hind: {min: -1.0, max: 1.0}
-  bs_threshold: {min: -5.0, max: 10.0}
+  bs_threshold: {min: -5.0, max: 20.0}

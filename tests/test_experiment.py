@@ -241,3 +241,28 @@ def test_a_grid_too_large_to_draw_keeps_its_tables_and_says_so(tmp_path, capsys)
     assert not (tmp_path / "o" / "report.png").exists()
     report = (tmp_path / "o" / "report.md").read_text()
     assert "61 trials" in report and "report.png" not in report
+
+
+def test_switches_and_nominal_reach_every_trial_and_the_identity(tmp_path):
+    """`switches: false` and `nominal: true` are settings of the whole experiment: every trial
+    runs with them (its metrics say so) and they are part of what a resume must match."""
+    p = tmp_path / "ablation.yaml"
+    p.write_text(f"""netspec-experiment: 1
+network: {ROOT / "networks" / "dung_beetle.yaml"}
+duration_s: 1
+switches: false
+nominal: true
+grid: {{behaviour: [ball_rolling_flat], scene: [ball_slope], slope_deg: [15], seed: [0, 3]}}
+""")
+    out = tmp_path / "out"
+    assert main(["experiment", str(p), "--out", str(out), "--workers", "1"]) == 0
+    rs = records(out)
+    assert len(rs) == 2
+    for r in rs:
+        assert r["metrics"]["switches_enabled"] is False
+        assert r["metrics"]["perturbation"]["nominal"] is True
+    # nominal: the seed changes nothing
+    a, b = (r["metrics"] for r in sorted(rs, key=lambda r: r["trial"]["seed"]))
+    assert a["ball_displacement_m"] == b["ball_displacement_m"]
+    p.write_text(p.read_text().replace("switches: false", "switches: true"))
+    assert main(["experiment", str(p), "--out", str(out), "--workers", "1"]) != 0  # mismatch

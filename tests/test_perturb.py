@@ -188,3 +188,15 @@ def test_tune_refuses_an_objective_naming_no_metric(tmp_path, capsys):
     err = capsys.readouterr().err
     assert rc != 0 and "'fel' is not a metric" in err and "fell" in err
     assert not (tmp_path / "t").exists()
+
+
+def test_network_errors_cross_process_boundaries_intact():
+    """A worker's NetworkError unpickles with its records (a pool or Dask re-raises it)."""
+    import pickle
+
+    from netspec.diagnostics import Diagnostic, NetworkError, SourceSpan
+    err = NetworkError([Diagnostic("bad-value", "no", SourceSpan("f.yaml", 3, 4), "a.b",
+                                   hint="try 1")], dropped=2)
+    back = pickle.loads(pickle.dumps(err))
+    assert type(back) is NetworkError and back.diagnostics == err.diagnostics
+    assert back.dropped == 2 and str(back) == str(err)

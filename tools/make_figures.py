@@ -102,6 +102,7 @@ def main() -> int:
     subprocess.run([sys.executable, "-m", "netspec.cli", "render", str(NETWORK), "-o",
                     str(IMAGES / "dung_beetle_ball_rolling_slope.svg"), "--behaviour",
                     "ball_rolling_slope"], check=True)
+    robot_pictures()
     if "--no-runs" not in sys.argv:
         robot_figures()
     print(f"wrote {', '.join(p.name for p in sorted(IMAGES.iterdir()))}")
@@ -115,10 +116,36 @@ RUNS = [  # (name, netspec run arguments, plots to keep)
     ("ball_flat", ["--behaviour", "ball_rolling_flat", "--scene", "ball_flat", "--duration",
                    "180"], ["trajectory", "joints"]),
     ("ball_slope_15", ["--behaviour", "ball_rolling_flat", "--scene", "ball_slope",
-                       "--slope-deg", "15", "--duration", "180"], ["inclination", "joints"]),
+                       "--slope-deg", "15", "--duration", "180"],
+     ["inclination", "joints", "switch"]),
     ("ball_slope_25", ["--behaviour", "ball_rolling_flat", "--scene", "ball_slope",
                        "--slope-deg", "25", "--duration", "180"], ["inclination"]),
 ]
+
+
+def robot_pictures() -> None:
+    """The model in its two postures (nominal start, after the 1 s settle), offscreen."""
+    import os
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    import matplotlib.image
+    import mujoco
+
+    from netspec.robot.trial import Controller, RunConfig, Trial
+    network = load(NETWORK)
+    for name, behaviour, scene, azimuth in (("robot_walking", "forward_walking", "flat", 60),
+                                            ("robot_rolling", "ball_rolling_flat", "ball_flat",
+                                             135)):
+        trial = Trial(Controller.of(network), RunConfig(behaviour=behaviour, scene=scene,
+                                                        nominal=True))
+        trial.place()
+        trial.settle()
+        renderer = mujoco.Renderer(trial.model, 480, 640)
+        cam = mujoco.MjvCamera()
+        cam.lookat[:] = [-0.06, 0, 0.05]
+        cam.distance, cam.azimuth, cam.elevation = 0.55, azimuth, -20
+        renderer.update_scene(trial.data, cam)
+        matplotlib.image.imsave(IMAGES / f"{name}.png", renderer.render())
+        renderer.close()
 
 
 def robot_figures() -> None:
