@@ -147,11 +147,16 @@ def check_expression_names(network, job: TuneJob) -> None:
     """Every name of the objective is a metric of this kind of trial (a 1 s trial tells)."""
     from . import expr
     from .robot.metrics import flat
-    from .robot.trial import simulate_robot
+    from .robot.trial import SimulationError, simulate_robot
     if job.objective_expr is None:
         return
-    probe = simulate_robot(network, RunConfig(behaviour=job.behaviour, scene=job.scene,
-                                              slope_deg=job.slope_deg, duration_s=1.0))
+    try:
+        probe = simulate_robot(network, RunConfig(behaviour=job.behaviour, scene=job.scene,
+                                                  slope_deg=job.slope_deg, duration_s=1.0))
+    except SimulationError as exc:
+        raise NetspecError([Diagnostic("simulation-unstable", f"the 1 s trial that checks the "
+                                       f"objective's metric names failed: {exc}", None)]
+                           ) from None
     known = flat(probe.metrics)
     span = next((o.span for o in network.resolved.objectives if o.name == job.objective), None)
     bad = sorted(expr.free_params(expr.parse(job.objective_expr)) - set(known))
