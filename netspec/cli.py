@@ -458,8 +458,9 @@ def cmd_run(args) -> int:
     from .run import run, summary
     request = RunRequest(file=args.file, behaviour=args.behaviour, scene=args.scene,
                          slope_deg=args.slope_deg, duration_s=args.duration, seed=args.seed,
-                         nominal=args.nominal, switches=args.switches, out=args.out, video=args.video, viewer=args.viewer,
-                         params=dict(args.params), overlay=args.overlay)
+                         nominal=args.nominal, switches=args.switches, out=args.out,
+                         video=args.video, viewer=args.viewer, params=dict(args.params),
+                         overlay=args.overlay)
     bar = _Bar(request.duration_s, "s simulated", "run")
     try:
         outcome = run(request, progress=bar.fraction if bar.bar is not None else None)
@@ -507,7 +508,8 @@ def cmd_tune(args) -> int:
     request = TuneRequest(
         network=str(args.file), behaviour=args.behaviour, out=args.out, scene=args.scene,
         slope_deg=args.slope_deg, also_slopes=args.also_slope_deg, duration_s=args.duration,
-        seeds=seeds, params=tuple(n.strip() for n in args.params.split(",")) if args.params else None,
+        seeds=seeds,
+        params=tuple(n.strip() for n in args.params.split(",")) if args.params else None,
         objective=args.objective, aggregate=args.aggregate, generations=args.generations,
         popsize=args.popsize, sigma=args.sigma, workers=args.workers, resume=args.resume,
         force=args.force)

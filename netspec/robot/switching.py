@@ -6,7 +6,8 @@ Contract:
   * `Switcher` applies a network's switching rules: while behaviour `from` is active, a rule
     whose signal stays above (or below) its threshold for `for_steps` consecutive steps
     switches to behaviour `to`; every counter restarts after a switch, and a rule of another
-    behaviour never counts. `update(filtered)` returns the new behaviour's name or None.
+    behaviour never counts. `update(filtered)` returns the new behaviour's name or None;
+    `fired` is the rule of the last switch.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ class Switcher:
         self.signal = [list(signal_names).index(rule.signal) for rule in self.rules]
         self.counters = [0] * len(self.rules)
         self.current = start
+        self.fired: SwitchRule | None = None
 
     def update(self, filtered: Sequence[float | None]) -> str | None:
         for r, rule in enumerate(self.rules):
@@ -47,6 +49,7 @@ class Switcher:
             self.counters[r] = self.counters[r] + 1 if hit else 0
             if self.counters[r] >= rule.for_steps:
                 self.current = rule.target
+                self.fired = rule
                 self.counters = [0] * len(self.counters)
                 return rule.target
         return None

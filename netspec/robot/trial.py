@@ -282,8 +282,7 @@ class Trial:
             before = switcher.current
             target = switcher.update(filtered)
             if target is not None:
-                rule = next(r for r in self.ctl.switches
-                            if r.source == before and r.target == target)
+                rule = switcher.fired
                 switches.append({"time_s": round(data.time - t_sim0, 6), "from": before,
                                  "to": target, "signal": rule.signal,
                                  "threshold": rule.above if rule.above is not None
