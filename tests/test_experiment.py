@@ -229,6 +229,33 @@ def test_the_experiments_page_refuses_results_that_are_not_the_shipped_battery(t
     assert page.read_bytes() == before
 
 
+def test_the_fig7_comparison_judges_the_slope_mode_by_success_or_by_1_2x_the_climb():
+    """The ablation verdict: yes when the slope mode succeeds more often or climbs 1.2x the
+    level mode's mean; a level mode that climbs nothing gives the two climbs, not x inf."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("experiments_page",
+                                                  ROOT / "tools" / "experiments_page.py")
+    page = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(page)
+
+    def cell(slope, success, up):
+        return {"slope_deg": slope, "success": success,
+                "metrics": {"ball_uphill_m": {"mean": up}, "ball_displacement_m": {"mean": up}}}
+
+    def summary(*cells):
+        return {"cells": list(cells)}
+
+    rows = page.fig7_comparison({
+        "fig7_rolling": summary(cell(15, 0.9, 0.6), cell(20, 0.0, 0.11), cell(25, 0.0, 0.13)),
+        "fig7_fork": summary(cell(15, 0.0, 0.0)),
+        "fig7_level_mode": summary(cell(15, 0.0, 0.0), cell(20, 0.0, 0.1), cell(25, 0.0, 0.1)),
+    }).splitlines()
+    assert rows[2].endswith("| yes: success 90% vs 0%, mean climb 0.60 vs 0.000 m |")
+    assert rows[3].endswith("| NO: success 0% vs 0%, mean climb 0.11 vs 0.100 m |")
+    assert rows[4].endswith("| yes: success 0% vs 0%, mean climb 0.13 vs 0.100 m |")
+    assert "inf" not in "".join(rows)
+
+
 def test_a_grid_too_large_to_draw_keeps_its_tables_and_says_so(tmp_path, capsys):
     p = tmp_path / "wide.yaml"
     mis = ", ".join(f"{0.01 + 0.001 * i:.3f}" for i in range(61))

@@ -92,10 +92,11 @@ def fig7_comparison(summaries: dict[str, dict]) -> str:
         if lv is not None:
             up_p = p["metrics"].get("ball_uphill_m", {}).get("mean", 0.0)
             up_l = lv["metrics"].get("ball_uphill_m", {}).get("mean", 0.0)
-            ratio = up_p / up_l if up_l > 0 else float("inf")
-            better = p["success"] > lv["success"] or ratio >= SLOPE_MODE_MARGIN
+            # the two mean climbs, not their ratio: a level mode that stays at the ramp foot
+            # climbs ~0 m, and a ratio to ~0 says nothing
+            better = p["success"] > lv["success"] or up_p >= SLOPE_MODE_MARGIN * up_l
             verdict = (f"{'yes' if better else 'NO'}: success {p['success']:.0%} vs "
-                       f"{lv['success']:.0%}, uphill x{ratio:.2f}")
+                       f"{lv['success']:.0%}, mean climb {up_p:.2f} vs {up_l:.3f} m")
         rows.append(f"| {slope:g} deg | {PAPER_FIG7.get(int(slope), '-')} | {_cell_text(p)} | "
                     f"{_cell_text(fork.get(slope))} | {_cell_text(lv)} | {verdict} |")
     return "\n".join(rows) + "\n"
