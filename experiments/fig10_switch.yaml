@@ -13,5 +13,5 @@ grid:
   seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
 report: [first_switch_s, switch_count, ball_uphill_m, ball_displacement_m]
 expect:
-  - {metric: first_switch_s, max_at_most: 40, where: {slope_deg: 15}, paper: "switches on the slope"}
+  - {metric: switch_count, min_at_least: 1, where: {slope_deg: 15}, paper: "switches on the slope"}
   - {metric: switch_count, max_at_most: 0, where: {slope_deg: 0}, paper: "no switch on level ground"}

@@ -38,11 +38,10 @@ parameters:
   w_FT_front: 0.970895
   w_FT_middle: 0.357383
   w_FT_hind: 1.13036
-  # deg [STAND-IN] (feasibility-paper-pattern.md). With the middle legs on the ball the body
-  # rides head-down, BS ~7 deg on level ground, so this also fires on level ground (~22 s in);
-  # a threshold above the level baseline (9.5-14 tried) switches too late at the ramp foot,
-  # where the level mode cannot lift the ball onto a 15 deg ramp (docs/experiments.md)
-  bs_threshold: 3
+  # deg [STAND-IN], tuned with the level-mode gains below (docs/experiments.md, "Tuning"): above
+  # the level-ground BS of that mode (up to ~6 deg with noise), crossed ~35 s into a 15 deg
+  # trial, as the ball starts up the ramp foot and lifts the legs that lie on it
+  bs_threshold: 7.66497
   # joint biases per behaviour, as normalised motor values in [-1, 1] [STAND-IN]:
   # beta = 2 (angle - min) / (max - min) - 1 for the joint's binding range.
   # walking (I1, I2): tuned with netspec tune for this morphology (docs/experiments.md)
@@ -78,21 +77,22 @@ parameters:
   g_walk_CF_front: 0.747019
   g_walk_CF_middle: 0.782738
   g_walk_CF_hind: 0.326804
-  # ball rolling, level ground (I3): feasibility-paper-pattern.md design C's level mode
-  g_roll_BC_front: -0.9992
-  g_roll_BC_middle: 0.3868
-  g_roll_BC_hind: -0.3565
-  g_roll_CF_front: 0.816
-  g_roll_CF_middle: 0.0071
-  g_roll_CF_hind: -0.5737
-  # ball rolling, slope (I4): netspec tune --objective paper_rolling on 15 deg and level
-  # ground (docs/experiments.md, "Tuning")
-  g_slope_BC_front: -0.689102
-  g_slope_BC_middle: 0.46234
-  g_slope_BC_hind: -0.00540629
-  g_slope_CF_front: 0.54019
-  g_slope_CF_middle: 0.501031
-  g_slope_CF_hind: -0.199401
+  # ball rolling, level ground (I3): netspec tune --objective paper_rolling from design C's
+  # level mode, with the threshold above, on level ground and 15 deg (docs/experiments.md)
+  g_roll_BC_front: -0.966237
+  g_roll_BC_middle: 0.234752
+  g_roll_BC_hind: -0.440943
+  g_roll_CF_front: 0.577808
+  g_roll_CF_middle: 0.31585
+  g_roll_CF_hind: -0.836723
+  # ball rolling, slope (I4): netspec tune --objective paper_rolling on 15 deg, with the level
+  # mode and threshold above (docs/experiments.md, "Tuning")
+  g_slope_BC_front: -0.752829
+  g_slope_BC_middle: 0.444341
+  g_slope_BC_hind: -0.0272961
+  g_slope_CF_front: 0.697692
+  g_slope_CF_middle: 0.511042
+  g_slope_CF_hind: -0.24131
 
 neurons:
   # input neurons: linear buffers [PAPER], set by the behaviours below
@@ -345,8 +345,9 @@ robot:
 
 objectives:   # scores for netspec tune --objective NAME: expressions of run metrics
   # the paper's rolling: ball travel (capped) and twice its climb, minus a fall, minus 3 x the
-  # contact-pattern deficit (hind and middle legs each on the ball >= 30 %, front legs <= 5 %)
-  paper_rolling: "min(ball_displacement_m, 1.5) + 2 * ball_uphill_m - fell - 3 * (max(0, 0.3 - leg_on_ball_fraction.HL) + max(0, 0.3 - leg_on_ball_fraction.HR) + max(0, 0.3 - leg_on_ball_fraction.ML) + max(0, 0.3 - leg_on_ball_fraction.MR) + max(0, leg_on_ball_fraction.FL - 0.05) + max(0, leg_on_ball_fraction.FR - 0.05))"
+  # contact-pattern deficit (hind and middle legs each on the ball >= 30 %, front legs <= 5 %),
+  # minus 2 if the slope switch fired on level ground (slope_deg 0; the paper switches on slopes)
+  paper_rolling: "min(ball_displacement_m, 1.5) + 2 * ball_uphill_m - fell - 3 * (max(0, 0.3 - leg_on_ball_fraction.HL) + max(0, 0.3 - leg_on_ball_fraction.HR) + max(0, 0.3 - leg_on_ball_fraction.ML) + max(0, 0.3 - leg_on_ball_fraction.MR) + max(0, leg_on_ball_fraction.FL - 0.05) + max(0, leg_on_ball_fraction.FR - 0.05)) - 2 * min(switch_count, 1) * max(0, 1 - slope_deg)"
   # walking the behaviour's way and straight, in a tripod: 1 cm of sideways drift costs as much
   # as 20 cm of travel (the paper: at most 0.5 cm in 120 s), and every leg must carry weight
   # (a straighter gait that holds a leg pair in the air is not the paper's tripod)
