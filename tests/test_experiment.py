@@ -246,13 +246,16 @@ def test_the_fig7_comparison_judges_the_slope_mode_by_success_or_by_1_2x_the_cli
         return {"cells": list(cells)}
 
     rows = page.fig7_comparison({
-        "fig7_rolling": summary(cell(15, 0.9, 0.6), cell(20, 0.0, 0.11), cell(25, 0.0, 0.13)),
+        "fig7_rolling": summary(cell(15, 0.9, 0.6), cell(20, 0.0, 0.11), cell(25, 0.0, 0.13),
+                                cell(30, 0.0, 0.0)),
         "fig7_fork": summary(cell(15, 0.0, 0.0)),
-        "fig7_level_mode": summary(cell(15, 0.0, 0.0), cell(20, 0.0, 0.1), cell(25, 0.0, 0.1)),
+        "fig7_level_mode": summary(cell(15, 0.0, 0.0), cell(20, 0.0, 0.1), cell(25, 0.0, 0.1),
+                                   cell(30, 0.0, 0.0)),
     }).splitlines()
     assert rows[2].endswith("| yes: success 90% vs 0%, mean climb 0.60 vs 0.000 m |")
     assert rows[3].endswith("| NO: success 0% vs 0%, mean climb 0.11 vs 0.100 m |")
     assert rows[4].endswith("| yes: success 0% vs 0%, mean climb 0.13 vs 0.100 m |")
+    assert rows[5].endswith("| NO: success 0% vs 0%, mean climb 0.00 vs 0.000 m |")  # neither
     assert "inf" not in "".join(rows)
 
 

@@ -94,7 +94,7 @@ def fig7_comparison(summaries: dict[str, dict]) -> str:
             up_l = lv["metrics"].get("ball_uphill_m", {}).get("mean", 0.0)
             # the two mean climbs, not their ratio: a level mode that stays at the ramp foot
             # climbs ~0 m, and a ratio to ~0 says nothing
-            better = p["success"] > lv["success"] or up_p >= SLOPE_MODE_MARGIN * up_l
+            better = p["success"] > lv["success"] or (up_p > 0 and up_p >= SLOPE_MODE_MARGIN * up_l)
             verdict = (f"{'yes' if better else 'NO'}: success {p['success']:.0%} vs "
                        f"{lv['success']:.0%}, mean climb {up_p:.2f} vs {up_l:.3f} m")
         rows.append(f"| {slope:g} deg | {PAPER_FIG7.get(int(slope), '-')} | {_cell_text(p)} | "
