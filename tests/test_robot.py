@@ -10,6 +10,7 @@ import pytest
 from netspec.cli import main
 from netspec.diagnostics import NetspecError
 from netspec.pipeline import load
+from netspec.robot.metrics import path_drift
 from netspec.robot.scenes import SCENES, build_scene, uphill_distance
 from netspec.robot.trial import RunConfig, SimulationError, check_state, simulate_robot
 
@@ -161,6 +162,19 @@ def test_forward_and_backward_walking_travel_the_right_way(beetle):
     assert fwd["distance_x_m"] > 0.1 and not fwd["fell"] and fwd["success"]
     assert bwd["distance_x_m"] < -0.1 and not bwd["fell"] and bwd["success"]
     assert fwd["lateral_deviation_max_m"] < 0.05
+    assert 0 <= fwd["lateral_drift_m"] <= fwd["lateral_deviation_max_m"] * 2
+
+
+def test_path_drift_leaves_out_the_sway_of_the_steps():
+    """A body that sways 2 cm to each side every 5.8 s has drifted nowhere; one that also
+    heads 1 deg off has drifted ~4.4 cm in 2.5 m, whatever the phase of the sway."""
+    t = np.arange(0, 120, 1 / 15)
+    sway = 0.02 * np.sin(2 * np.pi * t / 5.8 + 0.7)
+    assert path_drift(t, sway) < 0.002
+    heading = 0.025 * t * np.tan(np.radians(1.0))  # 2.5 m in 120 s
+    assert path_drift(t, sway + heading) == pytest.approx(heading[-1], rel=0.05)
+    assert path_drift(t, -(sway + heading)) == pytest.approx(heading[-1], rel=0.05)
+    assert path_drift(t[:1], sway[:1]) == 0.0
 
 
 def test_ball_on_a_slope_switches_to_slope_rolling(beetle):

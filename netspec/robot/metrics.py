@@ -1,9 +1,10 @@
 """What a trial measured: metrics from its time series, as plain JSON-able data.
 
-Contract: `measure(rec, scene, switches, ...)` reads the recorded columns by name and returns the
-metrics dict of docs/running.md (distance, speed, lateral deviation, fall, duty factors and, in
-ball scenes, ball travel, uphill distance, contacts per leg, stuck, success). The thresholds
-that define a fall, a stuck ball and success are the constants below. numpy only.
+Contract: `measure(rec, scene, switches, ...)` reads the recorded columns by name and returns
+the metrics dict of docs/running.md (distance, speed, lateral deviation and drift, fall, duty
+factors and, in ball scenes, ball travel, uphill distance, contacts per leg, stuck, success).
+The thresholds that define a fall, a stuck ball and success are the constants below. numpy
+only.
 """
 
 from __future__ import annotations
@@ -49,6 +50,15 @@ def euler(q) -> tuple[float, float, float]:
     return roll, pitch, yaw
 
 
+def path_drift(t: np.ndarray, lateral: np.ndarray) -> float:
+    """How far sideways the path went over the run, without the sway of the steps: the change
+    of a least-squares straight line through the lateral position over time (m, >= 0)."""
+    if len(t) < 2 or t[-1] <= t[0]:
+        return 0.0
+    slope = np.polyfit(t, lateral, 1)[0]
+    return float(abs(slope) * (t[-1] - t[0]))
+
+
 def measure(rec: Recorder, scene: SceneInfo, switches: list[dict], *, behaviour: str,
             scene_name: str, seed: int, direction: int, yaw0: float, rate: float,
             legs: list[str]) -> dict:
@@ -74,6 +84,7 @@ def measure(rec: Recorder, scene: SceneInfo, switches: list[dict], *, behaviour:
         "distance_x_m": float(along[-1]),
         "speed_m_s": float(along[-1] / duration) if duration else 0.0,
         "lateral_deviation_max_m": float(np.abs(lateral).max()),
+        "lateral_drift_m": path_drift(rec.column("t"), lateral),
         "fell": fell,
         "ball_displacement_m": None,
         "ball_uphill_m": None,
