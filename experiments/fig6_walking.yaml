@@ -11,7 +11,7 @@ grid:
   behaviour: [forward_walking, backward_walking]
   scene: [flat]
   seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
-report: [distance_x_m, speed_m_s, lateral_deviation_max_m, final_yaw_change_deg]
+report: [distance_x_m, speed_m_s, lateral_deviation_max_m, lateral_drift_m, final_yaw_change_deg]
 expect:
   - {metric: success, fraction_at_least: 1.0, paper: "10/10"}
   - {metric: fell, fraction_at_most: 0.0, paper: "no fall"}

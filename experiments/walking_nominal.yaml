@@ -11,7 +11,7 @@ grid:
   behaviour: [forward_walking, backward_walking]
   scene: [flat]
   seed: [0]
-report: [distance_x_m, lateral_deviation_max_m, final_yaw_change_deg]
+report: [distance_x_m, lateral_deviation_max_m, lateral_drift_m, final_yaw_change_deg]
 expect:
   - {metric: success, fraction_at_least: 1.0}
   - {metric: lateral_deviation_max_m, max_at_most: 0.01, paper: "<= 0.005 m"}

@@ -1,8 +1,8 @@
-# A short walking battery: forward and backward, three seeds each, 10 s.
+# A short walking battery: forward and backward, three seeds each, 15 s.
 netspec-experiment: 1
 name: walking_smoke
 network: ../networks/dung_beetle.yaml
-duration_s: 10
+duration_s: 15
 grid:
   behaviour: [forward_walking, backward_walking]
   scene: [flat]

@@ -45,15 +45,15 @@ parameters:
   # joint biases per behaviour, as normalised motor values in [-1, 1] [STAND-IN]:
   # beta = 2 (angle - min) / (max - min) - 1 for the joint's binding range.
   # walking (I1, I2): tuned with netspec tune for this morphology (docs/experiments.md)
-  b_walk_BC_front: -0.191552
-  b_walk_BC_middle: 0.4022
-  b_walk_BC_hind: 0.444355
-  b_walk_CF_front: -0.241629
-  b_walk_CF_middle: 0.0480684
-  b_walk_CF_hind: -0.346976
-  b_walk_FT_front: 0.963056
-  b_walk_FT_middle: 0.201686
-  b_walk_FT_hind: 0.39437
+  b_walk_BC_front: -0.540137
+  b_walk_BC_middle: 0.441295
+  b_walk_BC_hind: 0.49669
+  b_walk_CF_front: -0.390831
+  b_walk_CF_middle: 0.31547
+  b_walk_CF_hind: -0.28694
+  b_walk_FT_front: 0.771036
+  b_walk_FT_middle: 0.604222
+  b_walk_FT_hind: 0.650895
   # ball rolling (I3, I4): the paper's contact pattern, feasibility-paper-pattern.md's posture
   # (design C): the front legs walk backward (front BC/CF/FT -0.4/4.9/30.5 deg), the middle
   # legs point back round the ball's sides (-81.3/94.7/110.9), the hind legs straight back
@@ -71,12 +71,12 @@ parameters:
   # hidden-neuron gains per behaviour [STAND-IN], one per leg pair and joint group; the VRN
   # turns a gain H into a swing of v(H) * half the joint range (v(1) = 0.60, v(0.5) = 0.41).
   # walking: forward; backward walking negates the BC gains only [PAPER: BC reverses]
-  g_walk_BC_front: 0.846931
-  g_walk_BC_middle: 0.68384
-  g_walk_BC_hind: -0.739118
-  g_walk_CF_front: 0.747019
-  g_walk_CF_middle: 0.782738
-  g_walk_CF_hind: 0.326804
+  g_walk_BC_front: 0.843829
+  g_walk_BC_middle: 0.225843
+  g_walk_BC_hind: -0.69078
+  g_walk_CF_front: 0.70102
+  g_walk_CF_middle: 0.656606
+  g_walk_CF_hind: 0.109859
   # ball rolling, level ground (I3): netspec tune --objective paper_rolling from design C's
   # level mode, with the threshold above, on level ground and 15 deg (docs/experiments.md)
   g_roll_BC_front: -0.966237

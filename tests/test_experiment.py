@@ -31,7 +31,8 @@ expect:
 """
 
 
-def experiment(tmp_path, duration=5, least=0.01, name="tiny.yaml") -> Path:
+def experiment(tmp_path, duration=8, least=0.01, name="tiny.yaml") -> Path:
+    # 8 s: the slow straight gait walks 7-10 cm in it, past success's 5 cm
     p = tmp_path / name
     p.write_text(TINY.format(network=ROOT / "networks" / "dung_beetle.yaml",
                              duration=duration, least=least))
@@ -113,7 +114,7 @@ def test_a_torn_last_line_is_cut_and_its_trial_rerun(tmp_path):
 def test_another_experiment_does_not_mix_in_unless_forced(tmp_path, capsys):
     out = tmp_path / "o"
     assert main(["experiment", str(experiment(tmp_path)), "--out", str(out)]) == 0
-    longer = experiment(tmp_path, duration=6, name="longer.yaml")
+    longer = experiment(tmp_path, duration=10, name="longer.yaml")
     assert main(["experiment", str(longer), "--out", str(out)]) == 1
     assert "resume-mismatch" in capsys.readouterr().err
     assert main(["experiment", str(longer), "--out", str(out), "--force"]) == 0

@@ -137,6 +137,7 @@ def robot_pictures() -> None:
                                              135)):
         trial = Trial(Controller.of(network), RunConfig(behaviour=behaviour, scene=scene,
                                                         nominal=True))
+        trial.warm_up()
         trial.place()
         trial.settle()
         renderer = mujoco.Renderer(trial.model, 480, 640)

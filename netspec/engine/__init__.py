@@ -7,8 +7,7 @@ computer needs numpy alone (and the network compiled elsewhere, or from an `ir` 
 """
 
 from .compile import CompiledNetwork, Dependent, Group, compile_network
-from .engine import Engine, posture
+from .engine import Engine
 from .trace import Trace
 
-__all__ = ["CompiledNetwork", "Dependent", "Engine", "Group", "Trace", "compile_network",
-           "posture"]
+__all__ = ["CompiledNetwork", "Dependent", "Engine", "Group", "Trace", "compile_network"]

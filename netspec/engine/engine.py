@@ -487,21 +487,3 @@ def _chain(calls: tuple) -> StepFn:
         for call in calls:
             call()
     return chained
-
-
-def posture(net: CompiledNetwork, inputs: Mapping[str, float]) -> np.ndarray:
-    """The outputs one step after only the input neurons are set, every type at its steady
-    response (`NeuronType.steady`): for the beetle, each joint's neutral angle in a behaviour.
-
-    In `net.names` order.
-    """
-    o = np.zeros(net.n + 1)
-    o[net.n] = 1.0
-    for name, v in inputs.items():
-        o[net.row[name]] = v
-    a = net.W @ o
-    out = np.empty(net.n)
-    for group in net.groups:
-        s = slice(group.start, group.stop)
-        out[s] = neurons.get(group.type).steady(a[s], group.params)
-    return out[[net.row[name] for name in net.names]]

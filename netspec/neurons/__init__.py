@@ -175,7 +175,7 @@ class NeuronType:
         return ""
 
     def steady(self, a: np.ndarray, params: Mapping[str, np.ndarray]) -> np.ndarray:
-        """The output under a constant activation `a`, from rest (robot postures)."""
+        """The output under a constant activation `a`, from rest (lint's oscillation check)."""
         out = np.empty_like(a, dtype=float)
         self.forward(np.asarray(a, dtype=float), out)
         return out

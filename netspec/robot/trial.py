@@ -9,14 +9,17 @@ rules and behaviour directions; `Controller.of(network)` takes them from a loade
 MuJoCo warnings and non-finite states stop the run with `SimulationError` naming the time.
 
 A trial, in order (the methods of `Trial`; times in simulated seconds):
-  1. `place`: every joint at its behaviour's posture (`engine.posture`), seed noise added; the
-     body lowered until the lowest foot touches; in ball scenes the ball slid in from behind
-     (along -x) until it touches the robot;
-  2. `settle` for `settle_s` holding that pose;
-  3. `warm_up`: the network runs `warmup_steps` (+ a seed-chosen 0..86) steps alone, so the
-     PCPGs have measured their phases;
-  4. `loop`: `duration_s` of closed loop, the network's commands blended in from the pose over
-     `blend_steps`; t = 0 of the metrics and time series is its start.
+  1. `warm_up`: the network runs `warmup_steps` (+ a seed-chosen 0..86) steps alone, so the
+     PCPGs have measured their phases and the rhythm is under way;
+  2. `place`: every joint at the network's command of that moment (the gait's own pose at its
+     phase), seed noise added; the body lowered until the lowest foot touches; in ball scenes
+     the ball slid in from behind (along -x) until it touches the robot;
+  3. `settle` for `settle_s` holding that pose;
+  4. `loop`: `duration_s` of closed loop, the network's commands continuing from that pose;
+     t = 0 of the metrics and time series is its start.
+Why the robot starts in the gait's pose rather than a standing posture: blending from a
+standing posture into a rhythm already under way drags planted feet through the first second
+(up to 30 deg of a joint), which kicked the walking heading by ~4 deg before the first step.
 
 Seeds: every seed draws, reproducibly, a start (body yaw, joint angles, CPG phase, ball
 offset), the physics (ground and ball friction, ball mass, servo gains) and sensor noise
@@ -35,7 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..diagnostics import Diagnostic, NetspecError, did_you_mean
-from ..engine import CompiledNetwork, Engine, posture
+from ..engine import CompiledNetwork, Engine
 from ..extras import require
 from ..ir import RobotMap, SwitchRule
 from .binding import bind, signal_value
@@ -83,7 +86,6 @@ class RunConfig:
     switches: bool = True   # False: the network's switching rules are ignored
     warmup_steps: int = 200
     settle_s: float = 1.0
-    blend_steps: int = 15
     frame_callback: FrameCallback | None = None
     frame_rate: float = 30.0
     progress: Callable[[float], None] | None = None  # called with the fraction done
@@ -164,15 +166,20 @@ class Trial:
         self.yaw0 = 0.0
         self.ball_q = None
 
-    # 1. the pose -----------------------------------------------------------------------------
+    # 1. the network alone ----------------------------------------------------------------------
+    def warm_up(self) -> None:
+        self.engine = Engine(self.net, inputs=self.inputs)
+        self.engine.advance(self.cfg.warmup_steps + self.perturbation.cpg_extra_steps)
+
+    # 2. the pose: the gait's, at the phase the warm-up reached ----------------------------------
     def place(self) -> None:
         model, data, p, root = self.model, self.data, self.perturbation, self.root
-        self.neutral_cmd = self.binding.ctrl(posture(self.net, self.inputs))
+        self.start_cmd = self.binding.ctrl(self.engine.outputs)
         self.yaw0 = math.radians(p.yaw_deg)
         data.qpos[root:root + 3] = [0, 0, 0.2]
         data.qpos[root + 3:root + 7] = _yaw_quat(self.yaw0)
         noise = np.radians(np.array(p.joint_offsets_deg))
-        data.qpos[self.binding.qpos_adr] = self.neutral_cmd + noise
+        data.qpos[self.binding.qpos_adr] = self.start_cmd + noise
         self.mj.mj_kinematics(model, data)
         feet = [model.geom(f"{leg}_foot").id for leg in self.legs]
         lowest = min(data.geom_xpos[g][2] - model.geom_size[g][0] for g in feet)
@@ -180,7 +187,7 @@ class Trial:
         if self.scene.has_ball:
             self.ball_q = model.joint("ball").qposadr[0]
             self._place_ball(p.ball_lateral_m)
-        data.ctrl[:] = self.neutral_cmd
+        data.ctrl[:] = self.start_cmd
         self.mj.mj_forward(model, data)
 
     def _place_ball(self, lateral: float) -> None:
@@ -205,16 +212,11 @@ class Trial:
             x += 0.001
         raise SimulationError(0.0, "could not place the ball against the robot")
 
-    # 2. settle, holding the pose -----------------------------------------------------------------
+    # 3. settle, holding the pose -----------------------------------------------------------------
     def settle(self) -> None:
         dt = self.model.opt.timestep
         self.mj.mj_step(self.model, self.data, nstep=max(1, round(self.cfg.settle_s / dt)))
         self.check_state(-self.cfg.settle_s)
-
-    # 3. the network alone ----------------------------------------------------------------------
-    def warm_up(self) -> None:
-        self.engine = Engine(self.net, inputs=self.inputs)
-        self.engine.advance(self.cfg.warmup_steps + self.perturbation.cpg_extra_steps)
 
     # 4. the closed loop --------------------------------------------------------------------------
     def recorder(self) -> Recorder:
@@ -305,9 +307,6 @@ class Trial:
                 outside += 1
                 outside_max = max(outside_max, worst)
             cmd = binding.ctrl_offset + binding.ctrl_scale * motor  # = binding.ctrl(outputs)
-            if k < cfg.blend_steps:
-                alpha = (k + 1) / cfg.blend_steps
-                cmd = self.neutral_cmd + alpha * (cmd - self.neutral_cmd)
             data.ctrl[:] = cmd
             n_sub = substep_edges[k + 1] - substep_edges[k]
             if cfg.frame_callback is None:
@@ -343,9 +342,9 @@ def simulate_robot(controller, cfg: RunConfig) -> RunResult:
     """One trial; `controller` is a `Controller` or a loaded `netspec.Network`."""
     ctl = controller if isinstance(controller, Controller) else Controller.of(controller)
     trial = Trial(ctl, cfg)
+    trial.warm_up()
     trial.place()
     trial.settle()
-    trial.warm_up()
     return trial.loop()
 
 
