@@ -1,6 +1,7 @@
 # Walking straightness on the nominal robot (netspec run --nominal): no perturbation at all, so
 # one trial per direction. The paper reports at most 0.5 cm of lateral deviation in 120 s; the
-# perturbed spread is fig6_walking's.
+# aim here is 1 cm, for the deviation and for the path's drift; the perturbed spread is
+# fig6_walking's.
 netspec-experiment: 1
 name: walking_nominal
 description: Forward and backward walking on the nominal robot (no perturbation), 120 s.
@@ -15,3 +16,5 @@ report: [distance_x_m, lateral_deviation_max_m, lateral_drift_m, final_yaw_chang
 expect:
   - {metric: success, fraction_at_least: 1.0}
   - {metric: lateral_deviation_max_m, max_at_most: 0.01, paper: "<= 0.005 m"}
+  # the path alone, without the body's sway within each step (docs/running.md)
+  - {metric: lateral_drift_m, max_at_most: 0.01, paper: "-"}
