@@ -9,10 +9,18 @@ import pytest
 
 from netspec.cli import main
 from netspec.diagnostics import NetspecError
+from netspec.engine import Engine
 from netspec.pipeline import load
 from netspec.robot.metrics import path_drift
 from netspec.robot.scenes import SCENES, build_scene, uphill_distance
-from netspec.robot.trial import RunConfig, SimulationError, check_state, simulate_robot
+from netspec.robot.trial import (
+    Controller,
+    RunConfig,
+    SimulationError,
+    Trial,
+    check_state,
+    simulate_robot,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 NET = ROOT / "networks" / "dung_beetle.yaml"
@@ -163,6 +171,24 @@ def test_forward_and_backward_walking_travel_the_right_way(beetle):
     assert bwd["distance_x_m"] < -0.1 and not bwd["fell"] and bwd["success"]
     assert fwd["lateral_deviation_max_m"] < 0.05
     assert 0 <= fwd["lateral_drift_m"] <= fwd["lateral_deviation_max_m"] * 2
+
+
+def test_a_trial_starts_in_the_gait_pose_the_warm_up_reached(beetle):
+    """t = 0 holds the network's own command after the warm-up (no standing posture blended
+    in): the joints there, the left and right legs of a pair apart as the tripod has them."""
+    cfg = RunConfig("forward_walking", duration_s=1, nominal=True)
+    r = simulate_robot(beetle, cfg)
+    ctl = Controller.of(beetle)
+    engine = Engine(ctl.compiled, inputs=ctl.compiled.behaviours["forward_walking"])
+    engine.advance(cfg.warmup_steps)  # nominal: no seed-drawn extra steps
+    expected = Trial(ctl, cfg).binding.ctrl(engine.outputs)
+    cols = r.columns
+    held = r.series[0, [cols.index(f"cmd_{j}") for j in r.joint_names]]
+    angles = r.series[0, [cols.index(f"angle_{j}") for j in r.joint_names]]
+    np.testing.assert_allclose(held, expected, atol=1e-12)
+    assert np.degrees(np.abs(angles - held)).max() < 2.0   # the settle held the pose
+    fl, fr = (r.series[0, cols.index(f"cmd_{leg}_BC")] for leg in ("FL", "FR"))
+    assert abs(np.degrees(fl - fr)) > 5.0
 
 
 def test_path_drift_leaves_out_the_sway_of_the_steps():
