@@ -68,7 +68,8 @@ def measure(rec: Recorder, scene: SceneInfo, switches: list[dict], *, behaviour:
     disp = xy - xy[0]
     along = disp @ heading
     lateral = disp @ lateral_axis
-    duration = rec.column("t")[-1]
+    t = rec.column("t")
+    duration = t[-1]
     quats = rec.columns_of(["qw", "qx", "qy", "qz"])
     eul = np.array([euler(q) for q in quats[:: max(1, int(rate // 3))]])
     z = rec.column("z")
@@ -84,7 +85,7 @@ def measure(rec: Recorder, scene: SceneInfo, switches: list[dict], *, behaviour:
         "distance_x_m": float(along[-1]),
         "speed_m_s": float(along[-1] / duration) if duration else 0.0,
         "lateral_deviation_max_m": float(np.abs(lateral).max()),
-        "lateral_drift_m": path_drift(rec.column("t"), lateral),
+        "lateral_drift_m": path_drift(t, lateral),
         "fell": fell,
         "ball_displacement_m": None,
         "ball_uphill_m": None,
